@@ -1,0 +1,57 @@
+# hri_assembly_task: one-command set-up, tests, the main job and benchmarks.
+#   make setup        Debian ROS 1 packages, .venv with pinned requirements, catkin workspace in .ws
+#   make test         set-up, then the core's pytest suite and the rostest integration tests
+#   make run          the main job
+#   make bench        benchmarks, printing their figures
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+ROOT := $(abspath .)
+VENV := $(ROOT)/.venv
+PY := $(VENV)/bin/python
+WS := $(ROOT)/.ws
+STAMPS := $(ROOT)/.stamps
+WITH_ENV := source $(ROOT)/env.sh &&
+CATKIN_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv)
+
+.PHONY: help setup apt test unit rostest run bench clean
+
+help:
+	@echo "make setup | test | run | bench   (see README.md)"
+
+setup: apt $(STAMPS)/requirements $(STAMPS)/catkin
+
+apt:
+	@tools/setup_apt.sh
+
+$(PY):
+	/usr/bin/python3 -m venv --system-site-packages $(VENV)
+
+$(STAMPS)/requirements: requirements.txt | $(PY)
+	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
+	@mkdir -p $(STAMPS) && touch $@
+
+$(STAMPS)/catkin: $(CATKIN_INPUTS) $(STAMPS)/requirements
+	@mkdir -p $(WS)/src
+	@ln -sfn ../.. $(WS)/src/hri_assembly_task
+	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
+	  || { tail -40 $(WS)/build.log; exit 1; }
+	@touch $@
+
+test: setup
+	$(MAKE) --no-print-directory unit
+	$(MAKE) --no-print-directory rostest
+
+unit:
+	$(WITH_ENV) python -m pytest test/unit
+
+rostest:
+	$(WITH_ENV) tools/run_rostests.sh
+
+run: setup
+	$(WITH_ENV) tools/run.sh
+
+bench: setup
+	$(WITH_ENV) python bench/run_all.py
+
+clean:
+	rm -rf $(WS) $(STAMPS) results test_artifacts

@@ -1,0 +1,45 @@
+#!/usr/bin/env python3
+"""`make bench`: run every benchmark, print its figures, then one JSON object with all of them
+(also written to results/bench.json), with the machine they were measured on."""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import bench_kinematics  # noqa: E402
+
+BENCHES = [bench_kinematics]
+
+
+def machine() -> str:
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
+
+
+def main() -> int:
+    results: dict[str, object] = {"machine": machine()}
+    for bench in BENCHES:
+        results.update(bench.run())
+    out = Path(__file__).resolve().parents[1] / "results" / "bench.json"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")
+    print(json.dumps(results))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,10 @@
+# franka_sim's ground truth (simulation only, never seen by the controller's logic): for metrics,
+# tests and RViz. Poses in panda_link0.
+Header header
+geometry_msgs/Pose robot_profile
+geometry_msgs/Pose human_profile
+geometry_msgs/Pose human_hand
+float64 profile_contact_force_n      # normal force between the two profiles now [N]
+float64 profile_contact_force_max_n  # largest such force since the previous message [N]
+float64 arm_contact_force_max_n      # largest contact force on arm or gripper from anything but the held profile, since the previous message [N]
+float64 robot_profile_slip_mm        # displacement of the held profile relative to the pads since the grasp closed [mm]

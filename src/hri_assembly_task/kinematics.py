@@ -1,0 +1,324 @@
+"""KinematicsSolver: forward and inverse kinematics of the Panda on Pinocchio (thesis B.2, B.3).
+
+The model is the robots/ URDF with the gripper's finger joints locked, so q is the 7 arm joints
+panda_joint1..7. The inverse kinematics is the thesis' iterative damped least squares (Listing
+B.2) with joint-limit clamping, and its "cod" variant, plus what the thesis names as missing:
+
+- a null-space posture term that keeps away from the joint limits and, after convergence, raises
+  the manipulability where it is low (the wrist singularity that stopped the thesis' robot on the
+  robot-holds-vertical case, 5.3 and 7);
+- restarts from other postures when the first attempt fails, keeping the solution nearest the seed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+import pinocchio as pin
+
+from .config import load_config, package_path
+
+
+class KinematicsError(ValueError):
+    """Invalid input to the kinematics (wrong shape, NaN, unknown frame)."""
+
+
+@dataclass(frozen=True)
+class IKParams:
+    """Parameters of the iterative IK (config ``kinematics.ik``); see the YAML for units."""
+
+    max_iterations: int = 100
+    tolerance_position: float = 1.0e-5
+    tolerance_rotation: float = 1.0e-4
+    damping: float = 1.0e-6
+    error_damping: float = 1.0e-3
+    step: float = 1.0
+    max_step: float = 0.5
+    cod_gain: float = 1.0
+    null_space_gain: float = 0.1
+    fine_threshold: float = 1.0e-3
+    manipulability_threshold: float = 0.03
+    manipulability_gain: float = 0.5
+    posture_iterations: int = 15
+    restarts: int = 12
+    restart_seed: int = 0
+    limit_margin: float = 0.0
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any]) -> "IKParams":
+        section = dict(cfg.get("kinematics", {}).get("ik", {}))
+        known = {f.name: f.type for f in fields(cls)}
+        unknown = set(section) - set(known)
+        if unknown:
+            raise ValueError(f"kinematics.ik: unknown keys {sorted(unknown)}")
+        return cls(**section)
+
+
+def _rotation_angle(R: np.ndarray) -> float:
+    """Angle of a rotation matrix [rad]."""
+    return float(np.linalg.norm(pin.log3(R)))
+
+
+class KinematicsSolver:
+    """Forward kinematics, Jacobians, manipulability, IK and the rigid-body terms of the Panda.
+
+    Args:
+        urdf_path: the robot description; the package's robots/panda_robotiq.urdf by default.
+        config: the package configuration (config/hri_assembly_task.yaml by default).
+        ee_frame: the default frame of FK and IK; ``robot.ee_frame`` of the config by default.
+    """
+
+    def __init__(
+        self,
+        urdf_path: str | Path | None = None,
+        config: Mapping[str, Any] | None = None,
+        ee_frame: str | None = None,
+    ) -> None:
+        cfg = load_config() if config is None else config
+        robot = cfg["robot"]
+        urdf = Path(urdf_path) if urdf_path is not None else package_path(robot["urdf"])
+        full = pin.buildModelFromUrdf(str(urdf))
+        locked = [full.getJointId(n) for n in robot.get("finger_joints", []) if full.existJointName(n)]
+        self.model: pin.Model = pin.buildReducedModel(full, locked, pin.neutral(full)) if locked else full
+        if self.model.nq != 7:
+            raise KinematicsError(f"{urdf}: expected 7 arm joints after locking the fingers, got {self.model.nq}")
+        armature = robot.get("armature")
+        if armature is not None:
+            self.model.armature = np.asarray(armature, dtype=float)
+        self.data: pin.Data = self.model.createData()
+        self.urdf_path = urdf
+        self.ee_frame: str = ee_frame or robot.get("ee_frame", "panda_ee")
+        self.params = IKParams.from_config(cfg)
+        self.q_min = self.model.lowerPositionLimit.copy()
+        self.q_max = self.model.upperPositionLimit.copy()
+        self.dq_max = self.model.velocityLimit.copy()
+        self.tau_max = self.model.effortLimit.copy()
+        self._frame_ids: dict[str, int] = {}
+        self.frame_id(self.ee_frame)
+
+    # ------------------------------------------------------------------ helpers
+
+    def frame_id(self, frame: str) -> int:
+        """Pinocchio index of a frame of the URDF, e.g. "panda_link8" or "panda_ee"."""
+        fid = self._frame_ids.get(frame)
+        if fid is None:
+            if not self.model.existFrame(frame):
+                raise KinematicsError(f"unknown frame {frame!r} (not in {self.urdf_path.name})")
+            fid = self.model.getFrameId(frame)
+            self._frame_ids[frame] = fid
+        return fid
+
+    def check_q(self, q: Any, name: str = "q") -> np.ndarray:
+        """``q`` as a float array of 7 finite values, or KinematicsError."""
+        arr = np.asarray(q, dtype=float).reshape(-1)
+        if arr.shape != (7,):
+            raise KinematicsError(f"{name}: expected 7 joint values, got shape {np.shape(q)}")
+        if not np.all(np.isfinite(arr)):
+            raise KinematicsError(f"{name}: non-finite joint values {arr}")
+        return arr
+
+    def within_limits(self, q: np.ndarray, margin: float = 0.0) -> bool:
+        """True when every joint is inside [q_min + margin, q_max - margin]."""
+        return bool(np.all(q >= self.q_min + margin) and np.all(q <= self.q_max - margin))
+
+    # ------------------------------------------------------------------ forward kinematics
+
+    def forward_kinematics(self, q: Any, frame: str | None = None) -> pin.SE3:
+        """Pose of ``frame`` (panda_ee by default) in panda_link0 at joint positions q [rad]."""
+        qv = self.check_q(q)
+        fid = self.frame_id(frame or self.ee_frame)
+        pin.forwardKinematics(self.model, self.data, qv)
+        return pin.updateFramePlacement(self.model, self.data, fid).copy()
+
+    def frame_jacobian(
+        self, q: Any, frame: str | None = None, reference: pin.ReferenceFrame = pin.LOCAL
+    ) -> np.ndarray:
+        """6x7 Jacobian of ``frame`` (linear rows first) in ``reference`` (LOCAL by default, as Listing B.2)."""
+        qv = self.check_q(q)
+        return pin.computeFrameJacobian(self.model, self.data, qv, self.frame_id(frame or self.ee_frame), reference)
+
+    def manipulability(self, q: Any, frame: str | None = None) -> float:
+        """Yoshikawa's manipulability sqrt(det(J J^T)) of ``frame`` [-]; 0 at a singularity."""
+        J = self.frame_jacobian(q, frame)
+        return float(np.sqrt(max(np.linalg.det(J @ J.T), 0.0)))
+
+    # ------------------------------------------------------------------ dynamics
+
+    def gravity(self, q: Any) -> np.ndarray:
+        """Gravity torques g(q) of arm and gripper [Nm]."""
+        return pin.computeGeneralizedGravity(self.model, self.data, self.check_q(q)).copy()
+
+    def coriolis(self, q: Any, dq: Any) -> np.ndarray:
+        """Coriolis and centrifugal torques c(q, dq) = C(q, dq) dq [Nm] (the c of thesis Eq. 3.4)."""
+        qv, dqv = self.check_q(q), self.check_q(dq, "dq")
+        return pin.nonLinearEffects(self.model, self.data, qv, dqv) - pin.computeGeneralizedGravity(
+            self.model, self.data, qv
+        )
+
+    def mass_matrix(self, q: Any) -> np.ndarray:
+        """Joint-space inertia M(q) [kg m^2], symmetric."""
+        M = pin.crba(self.model, self.data, self.check_q(q))
+        return np.triu(M) + np.triu(M, 1).T
+
+    # ------------------------------------------------------------------ inverse kinematics
+
+    def inverse_kinematics(
+        self,
+        target: pin.SE3,
+        q_seed: Any,
+        frame: str | None = None,
+        mode: str = "pseudoinverse",
+        posture: bool = True,
+    ) -> np.ndarray | None:
+        """Joint positions inside the limits that put ``frame`` at ``target``, or None.
+
+        The result's pose is within 1e-4 m and 1e-3 rad of the target. Modes: "pseudoinverse"
+        (damped least squares, Listing B.2) and "cod" (minimum-norm least squares through a
+        complete orthogonal decomposition, alpha * J^+ e). ``posture`` enables the null-space
+        posture phase; retargeting at every motion-capture frame turns it off so that a held
+        target gives a held solution.
+        """
+        if mode not in ("pseudoinverse", "cod"):
+            raise KinematicsError(f"unknown IK mode {mode!r}: use 'pseudoinverse' or 'cod'")
+        if not isinstance(target, pin.SE3):
+            raise KinematicsError(f"target must be a pinocchio.SE3, got {type(target).__name__}")
+        if not (np.all(np.isfinite(target.translation)) and np.all(np.isfinite(target.rotation))):
+            raise KinematicsError("target pose has non-finite values")
+        seed = self.check_q(q_seed, "q_seed")
+        fid = self.frame_id(frame or self.ee_frame)
+        p = self.params
+
+        q = self._solve(target, seed, fid, mode, posture)
+        if q is not None:
+            return q
+        rng = np.random.default_rng(p.restart_seed)
+        lo, hi = self._bounds()
+        best: np.ndarray | None = None
+        for k in range(p.restarts):
+            if k < p.restarts // 3:
+                start = np.clip(seed + rng.normal(0.0, 0.4, 7), lo, hi)
+            else:
+                start = rng.uniform(lo, hi)
+            cand = self._solve(target, start, fid, mode, posture)
+            if cand is not None and (best is None or np.linalg.norm(cand - seed) < np.linalg.norm(best - seed)):
+                best = cand
+                if k >= p.restarts // 3:
+                    break
+        return best
+
+    def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        m = self.params.limit_margin
+        return self.q_min + m, self.q_max - m
+
+    def _pose_error(self, target: pin.SE3, fid: int, q: np.ndarray) -> tuple[pin.SE3, np.ndarray, float, float]:
+        pin.forwardKinematics(self.model, self.data, q)
+        oMf = pin.updateFramePlacement(self.model, self.data, fid)
+        iMd = oMf.actInv(target)
+        err = pin.log6(iMd).vector
+        pos_err = float(np.linalg.norm(target.translation - oMf.translation))
+        return iMd, err, pos_err, _rotation_angle(iMd.rotation)
+
+    def _task_jacobian(self, q: np.ndarray, fid: int, iMd: pin.SE3) -> np.ndarray:
+        J = pin.computeFrameJacobian(self.model, self.data, q, fid, pin.LOCAL)
+        return pin.Jlog6(iMd.inverse()) @ J
+
+    def _limit_gradient(self, q: np.ndarray) -> np.ndarray:
+        """Gradient of sum(((q - q_mid) / half_range)^2) / 2, the distance-to-limits cost."""
+        mid = 0.5 * (self.q_max + self.q_min)
+        half = 0.5 * (self.q_max - self.q_min)
+        return (q - mid) / half**2
+
+    def _manip_gradient(self, q: np.ndarray, fid: int) -> tuple[float, np.ndarray]:
+        """Manipulability and its gradient by forward differences."""
+        def w(qq: np.ndarray) -> float:
+            J = pin.computeFrameJacobian(self.model, self.data, qq, fid, pin.LOCAL)
+            return float(np.sqrt(max(np.linalg.det(J @ J.T), 0.0)))
+
+        w0 = w(q)
+        eps = 1e-6
+        grad = np.array([(w(q + eps * e) - w0) / eps for e in np.eye(7)])
+        return w0, grad
+
+    def _step(
+        self, J: np.ndarray, err: np.ndarray, mode: str, z: np.ndarray | None, q: np.ndarray
+    ) -> np.ndarray:
+        """One IK step; joints held at a limit that the step would push past are taken out of
+        the Jacobian and the step recomputed (joint clamping by an active set)."""
+        lo, hi = self._bounds()
+        active = np.ones(7, dtype=bool)
+        for _ in range(3):
+            Ja = J * active
+            v = self._raw_step(Ja, err, mode, None if z is None else z * active)
+            blocked = active & (((q <= lo + 1e-9) & (v < 0)) | ((q >= hi - 1e-9) & (v > 0)))
+            if not blocked.any():
+                break
+            active &= ~blocked
+        p = self.params
+        v = p.step * v
+        n = float(np.max(np.abs(v)))
+        if n > p.max_step:
+            v *= p.max_step / n
+        return v
+
+    def _raw_step(self, J: np.ndarray, err: np.ndarray, mode: str, z: np.ndarray | None) -> np.ndarray:
+        p = self.params
+        if mode == "cod":
+            Jpinv = np.linalg.pinv(J)
+            v = p.cod_gain * (Jpinv @ err)
+        else:
+            lam = p.damping + p.error_damping * float(err @ err)
+            Jpinv = J.T @ np.linalg.inv(J @ J.T + lam * np.eye(6))
+            v = Jpinv @ err
+        if z is not None:
+            v = v + z - Jpinv @ (J @ z)
+        return v
+
+    def _solve(
+        self, target: pin.SE3, q0: np.ndarray, fid: int, mode: str, posture: bool
+    ) -> np.ndarray | None:
+        p = self.params
+        lo, hi = self._bounds()
+        q = np.clip(q0, lo, hi)
+        converged = False
+        for _ in range(p.max_iterations):
+            iMd, err, pos_err, rot_err = self._pose_error(target, fid, q)
+            if pos_err < p.tolerance_position and rot_err < p.tolerance_rotation:
+                converged = True
+                break
+            J = self._task_jacobian(q, fid, iMd)
+            # The damped pseudo-inverse's null-space projector leaks into the task near a
+            # singularity, so the posture term only acts while the error is coarse.
+            coarse = posture and pos_err + rot_err > p.fine_threshold
+            z = -p.null_space_gain * self._limit_gradient(q) if coarse else None
+            q = np.clip(q + self._step(J, err, mode, z, q), lo, hi)
+        if not converged:
+            return None
+        if posture and p.posture_iterations > 0:
+            q = self._improve_posture(target, q, fid, mode)
+        return q
+
+    def _improve_posture(self, target: pin.SE3, q: np.ndarray, fid: int, mode: str) -> np.ndarray:
+        """Null-space steps away from low manipulability and joint limits, holding the pose."""
+        p = self.params
+        lo, hi = self._bounds()
+        w0, _ = self._manip_gradient(q, fid)
+        if w0 >= p.manipulability_threshold:
+            return q
+        best = q
+        for _ in range(p.posture_iterations):
+            iMd, err, _, _ = self._pose_error(target, fid, q)
+            J = self._task_jacobian(q, fid, iMd)
+            w, grad = self._manip_gradient(q, fid)
+            z = p.manipulability_gain * grad / max(w, 1e-6) - p.null_space_gain * self._limit_gradient(q)
+            q = np.clip(q + self._step(J, err, mode, z, q), lo, hi)
+        # Re-converge onto the target exactly; keep the posture only if it still reaches it.
+        for _ in range(p.max_iterations):
+            iMd, err, pos_err, rot_err = self._pose_error(target, fid, q)
+            if pos_err < p.tolerance_position and rot_err < p.tolerance_rotation:
+                return q
+            J = self._task_jacobian(q, fid, iMd)
+            q = np.clip(q + self._step(J, err, mode, None, q), lo, hi)
+        return best
