@@ -40,3 +40,42 @@ kinematics:
     restarts: 12                    # extra attempts from random postures when the seed fails [-]
     restart_seed: 0                 # RNG seed of those postures, so IK is deterministic
     limit_margin: 0.0               # keep this far inside the position limits [rad]
+
+# The two aluminium "Profile 5 20x20" extrusions (thesis 5.1.1) [m].
+profiles:
+  robot: {length: 0.33, width: 0.02, height: 0.02}
+  human: {length: 0.35, width: 0.02, height: 0.02}
+
+controller:
+  dt: 0.001                       # the robot's control period [s] (1 kHz, libfranka)
+  mode: impedance                 # impedance (thesis Eq. 3.4) or position (the robot's own joint position controller)
+  planning_delay_ticks: 2         # a planning job's result takes effect this many samples after it was asked [-]
+  mocap_max_age: 0.5              # a motion-capture pose older than this is not used to start a motion [s]
+  gripper_timeout: 6.0            # longest wait for gripper_node's feedback [s]
+  retreat_distance: 0.10          # after release, back out along the approach axis [m]
+  alignment:                      # ALIGNMENT -> ASSEMBLY once the end-effector is this close to the alignment pose
+    position_tolerance: 0.002     # [m]
+    rotation_tolerance: 0.0175    # [rad] (1 deg)
+    contact_force: 5.0            # ... or once contact with the person's profile pushes this hard [N]
+  retarget_deadband:              # a filtered target that moved less than this is not replanned
+    position: 1.0e-4              # [m]
+    rotation: 5.0e-4              # [rad]
+  ros:
+    mocap_frame: world            # the motion-capture world frame (mocap_optitrack's convention)
+    mocap_bodies: [robot_profile, human_profile, human_hand]
+    lockstep_sync_timeout: 0.5    # longest wait for the simulator's motion-capture frames of a sample [s of wall time]
+    data_rate: 1000.0             # Data telemetry rate [Hz] (the thesis logged at the control rate)
+
+# gripper_node (thesis 5.1.2, Eq. 5.2): go_to(width, 100 mm/s, 100 N).
+gripper:
+  open_width_mm: 85.0             # fully open (2F-85 stroke, Table 4.3)
+  close_width_mm: 0.0
+  speed_mm_s: 100.0
+  force_n: 100.0
+  profile_width_mm: 20.0          # the grasp is judged against this width
+  squeeze_mm: 5.0                 # the grasp aims this far inside the profile so the fingers stall on it at the force limit
+  tolerance_mm: 1.0               # "the current opening matches the goal within 1 mm" (5.1.2)
+  grasp_tolerance_mm: 2.0         # a stall within this of the profile width is a grasp of the profile
+  timeout_s: 5.0
+gripper_node:
+  rate: 100.0                     # feedback polling [Hz]

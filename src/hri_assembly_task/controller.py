@@ -1,0 +1,583 @@
+"""Controller: the task logic of the thesis' Controller class (Appendix A, Listings A.1-A.6), no ROS.
+
+The ROS node (hri_assembly_task.ros.controller_node) feeds it the robot's 1 kHz samples, the
+motion-capture frames in panda_link0, the operator's commands and gripper_node's feedback, and sends
+what it returns: the joint torque command, the gripper commands and the status for the GUI. Every
+sample it steps the state machine of 5.2 (hri_assembly_task.fsm), advances the active Ruckig segment
+and computes the joint impedance torque (Eq. 3.4, 3.5).
+
+Beyond the thesis:
+- the target in ALIGNMENT and ASSEMBLY follows every motion-capture frame (the thesis retargeted
+  at 1 Hz and names the lag as its first limit), filtered so hand tremor is not followed;
+- the tool speed is capped near the person (ISO 10218-1 reduced speed);
+- planning (IK, target construction) runs off the control tick as jobs (hri_assembly_task.planning);
+- after ASSEMBLY the operator's "assembly done" opens the gripper and the robot backs away;
+- Stop / Resume hold the robot (SAFE_HOLD) and continue from the state it stopped in.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+from collections import deque
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping
+
+import numpy as np
+import pinocchio as pin
+
+from .config import JointLimits
+from .control import JointImpedanceController
+from .fsm import ACTIVE_STATES, COLLABORATIVE_STATES, State, next_state, progress
+from .kinematics import KinematicsSolver
+from .planning import InlinePlanner
+from .subtasks import GraspInfo, SubtaskExecutor
+from .task import ProfileGeometry, TaskSpec, TaskSpecError
+from .tracking import PoseFilter
+from .trajectory import JointTrajectory, TrajectoryError, tool_speed_scale
+
+ALERT_NONE, ALERT_INFO, ALERT_WARN, ALERT_ERROR = 0, 1, 2, 3
+MODE_NONE = "none"
+MODE_SSM = "speed_and_separation_monitoring"
+MODE_PFL = "power_and_force_limiting"
+MODE_SRMS = "safety_rated_monitored_stop"
+
+
+@dataclass
+class RobotSample:
+    """One 1 kHz sample of the robot's state (FrankaState)."""
+
+    stamp: float                 # [s]
+    q: np.ndarray                # [rad]
+    dq: np.ndarray               # [rad/s]
+    tau_J: np.ndarray            # measured torque [Nm]
+    O_T_EE: pin.SE3 | None = None
+    F_ext: np.ndarray = field(default_factory=lambda: np.zeros(6))  # [N, Nm] in panda_link0
+    robot_mode: int = 1          # FrankaState.ROBOT_MODE_*
+    errors: str = ""
+
+
+@dataclass
+class ControlOutput:
+    """What the controller commands for one sample, and the desired state behind it."""
+
+    tau: np.ndarray              # gravity-free torque [Nm]
+    q_d: np.ndarray
+    dq_d: np.ndarray
+    ddq_d: np.ndarray
+    ee_pose_d: pin.SE3
+
+
+@dataclass(frozen=True)
+class Status:
+    """The controller's status for the GUI (TaskInfo)."""
+
+    state: State
+    previous_state: State
+    step: int
+    steps: int
+    alert: str
+    alert_level: int
+    collaborative_mode: str
+    spec: TaskSpec | None
+
+
+ROBOT_MODE_REFLEX = 2
+TRACKED_BODIES = ("robot_profile", "human_profile", "human_hand")
+
+
+@dataclass
+class _Job:
+    future: cf.Future
+    due: int
+    on_done: Callable[[Any], None]
+    what: str
+
+
+class Controller:
+    """The assembly task's controller, stepped once per robot sample.
+
+    Args:
+        config: the package configuration (load_config()).
+        kinematics: a KinematicsSolver (made from the config if None).
+        planner: where planning jobs run (InlinePlanner, or ThreadPlanner off the tick).
+        deterministic: wait at a job's due tick for its result (lockstep), instead of using it
+            when it is ready (real time).
+    """
+
+    def __init__(
+        self,
+        config: Mapping[str, Any],
+        kinematics: KinematicsSolver | None = None,
+        planner: Any = None,
+        deterministic: bool = True,
+    ) -> None:
+        self.cfg = config
+        c = config["controller"]
+        self.dt = float(c["dt"])
+        self.limits = JointLimits.from_config(config)
+        self.kin = kinematics or KinematicsSolver(config=config)
+        prof = config["profiles"]
+        self.robot_geom = ProfileGeometry(prof["robot"]["length"], prof["robot"]["width"], prof["robot"]["height"])
+        self.human_geom = ProfileGeometry(prof["human"]["length"], prof["human"]["width"], prof["human"]["height"])
+        self.executor = SubtaskExecutor(self.kin, config, self.robot_geom, self.human_geom)
+        t = config["trajectory"]
+        self.traj = JointTrajectory(
+            self.limits, self.dt, velocity_scale=t["velocity_scale"],
+            acceleration_scale=t["acceleration_scale"], jerk_scale=t["jerk_scale"],
+        )
+        self.tool_speed_near_person = float(t["tool_speed_near_person"])
+        self.impedance = JointImpedanceController.from_config(config, self.limits)
+        self.inertia_feedforward = bool(config["control"].get("inertia_feedforward", False))
+        self.human_filter = PoseFilter.from_config(config)
+        self.planner = planner or InlinePlanner()
+        self.deterministic = deterministic
+        self.delay_ticks = int(c["planning_delay_ticks"])
+        self.mocap_max_age = float(c["mocap_max_age"])
+        self.gripper_timeout = float(c["gripper_timeout"])
+        self.align_pos_tol = float(c["alignment"]["position_tolerance"])
+        self.align_rot_tol = float(c["alignment"]["rotation_tolerance"])
+        self.contact_force = float(c["alignment"]["contact_force"])
+        self.retarget_pos = float(c["retarget_deadband"]["position"])
+        self.retarget_rot = float(c["retarget_deadband"]["rotation"])
+        self.retreat_distance = float(c["retreat_distance"])
+
+        self.state = State.IDLE
+        self.previous_state = State.IDLE
+        self.spec: TaskSpec | None = None
+        self.tick = -1
+        self.sample: RobotSample | None = None
+        self.grasp: GraspInfo | None = None
+        self.approach: str | None = None
+        self.target_pose: pin.SE3 | None = None
+        self.alert = "Select the task and press Start."
+        self.alert_level = ALERT_INFO
+        self.mocap: dict[str, tuple[float, pin.SE3]] = {}
+        self.human_filtered: tuple[float, pin.SE3] | None = None
+        self._human_version = 0
+        self._retargeted_version = 0
+        self._last_retarget_pose: pin.SE3 | None = None
+        self._job: _Job | None = None
+        self._segment_planned = False
+        self._state_tick = 0
+        self._hold_from: State | None = None
+        self._gripper_expect: str | None = None
+        self._gripper_sent_tick = 0
+        self._commands: deque[tuple[str, TaskSpec | None]] = deque()
+        self._feedback: deque[str] = deque()
+        self.gripper_outbox: deque[str] = deque()
+        self.events: deque[tuple[int, str]] = deque(maxlen=1000)
+        self.segment_events = 0
+
+    # ================================================================== inputs
+
+    def command(self, command: str, spec: TaskSpec | None = None) -> None:
+        """Queue an operator command (TaskInfo.command); applied at the next sample."""
+        self._commands.append((command, spec))
+
+    def on_gripper_feedback(self, feedback: str) -> None:
+        """Queue gripper_node's feedback (home_reached, close_reached, grasp_reached, gripper_failure)."""
+        self._feedback.append(feedback)
+
+    def on_mocap(self, body: str, pose: pin.SE3, stamp: float) -> None:
+        """A motion-capture frame of ``body`` in panda_link0, captured at ``stamp`` [s]."""
+        self.mocap[body] = (stamp, pose)
+        if body == "human_profile":
+            self.human_filtered = (stamp, self.human_filter.update(pose, stamp))
+            self._human_version += 1
+
+    # ================================================================== outputs
+
+    def status(self) -> Status:
+        step, steps = progress(self.spec, self._hold_from if self.state is State.SAFE_HOLD else self.state)
+        if self.state in COLLABORATIVE_STATES:
+            mode = MODE_PFL
+        elif self.state is State.SAFE_HOLD:
+            mode = MODE_SRMS
+        elif self.state in ACTIVE_STATES:
+            mode = MODE_SSM
+        else:
+            mode = MODE_NONE
+        return Status(self.state, self.previous_state, step, steps, self.alert, self.alert_level, mode, self.spec)
+
+    # ================================================================== the 1 kHz step
+
+    def update(self, sample: RobotSample) -> ControlOutput:
+        """Step the task for one robot sample and return the torque command."""
+        self.tick = int(round(sample.stamp / self.dt))
+        if self.sample is None:
+            self.traj.reset(sample.q)
+            self.impedance.reset()
+        self.sample = sample
+        if sample.robot_mode == ROBOT_MODE_REFLEX and self.state in ACTIVE_STATES:
+            self._error(f"the robot stopped with a reflex: {sample.errors or 'unknown error'}")
+        self._apply_commands()
+        self._poll_job()
+        self._step_state()
+        q_d, dq_d, ddq_d = self.traj.step()
+        coriolis = self.kin.coriolis(sample.q, sample.dq)
+        M = self.kin.mass_matrix(sample.q) if self.inertia_feedforward else None
+        tau = self.impedance.compute(sample.q, sample.dq, q_d, dq_d, ddq_d, coriolis, M)
+        return ControlOutput(tau, q_d.copy(), dq_d.copy(), ddq_d.copy(), self.kin.forward_kinematics(q_d))
+
+    # ================================================================== transitions
+
+    def _enter(self, state: State) -> None:
+        self.previous_state, self.state = self.state, state
+        self._state_tick = self.tick
+        self._segment_planned = False
+        self._job = None
+        self.events.append((self.tick, state.value))
+        alert = self._state_alert(state)
+        if alert:
+            self._set_alert(alert, ALERT_INFO)
+
+    def _error(self, reason: str) -> None:
+        """ERROR (thesis 5.2): stop, say why, wait for the operator's reset."""
+        self._hold()
+        self._enter(State.ERROR)
+        self._set_alert(f"ERROR in {self.previous_state.value}: {reason}. Check the scene, then press Reset.", ALERT_ERROR)
+
+    def _hold(self) -> None:
+        """Stand still where the desired motion is now (a jerk-limited stop)."""
+        self.traj.stop()
+        self._job = None
+
+    def _set_alert(self, text: str, level: int) -> None:
+        self.alert, self.alert_level = text, level
+
+    def _state_alert(self, state: State) -> str:
+        spec = self.spec
+        if state is State.APPROACH and spec is not None:
+            return "The robot goes to pick its profile. " + self.executor.human_instruction(spec)
+        return {
+            State.GRASP: "Grasping the profile.",
+            State.LIFT: "Lifting the profile: get ready to present yours.",
+            State.REORIENTATION: "Turning the profile vertical.",
+            State.ALIGNMENT: "Hold your profile still: the robot brings its profile into contact.",
+            State.ASSEMBLY: "Profiles in contact: screw them together, then press 'Assembly done'.",
+            State.RELEASE: "Opening the gripper.",
+            State.RETREAT: "The robot backs away.",
+            State.DONE: "Assembly complete.",
+            State.IDLE: "Select the task and press Start.",
+        }.get(state, "")
+
+    # ================================================================== commands
+
+    def _apply_commands(self) -> None:
+        while self._commands:
+            cmd, spec = self._commands.popleft()
+            if cmd == "start":
+                self._start(spec)
+            elif cmd == "stop":
+                if self.state in ACTIVE_STATES:
+                    self._hold_from = self.state
+                    self._hold()
+                    self._enter(State.SAFE_HOLD)
+                    self._set_alert(f"Stopped by the operator in {self._hold_from.value}: safe hold. Press Resume to continue.", ALERT_WARN)
+                else:
+                    self._set_alert(f"Stop ignored: nothing is running ({self.state.value}).", ALERT_WARN)
+            elif cmd == "resume":
+                if self.state is State.SAFE_HOLD and self._hold_from is not None:
+                    state, self._hold_from = self._hold_from, None
+                    self._enter(state)
+                else:
+                    self._set_alert(f"Resume ignored: the robot is not in a safe hold ({self.state.value}).", ALERT_WARN)
+            elif cmd == "reset":
+                if self.state in (State.ERROR, State.SAFE_HOLD, State.DONE):
+                    self._hold()
+                    self._hold_from = None
+                    self._gripper_expect = None
+                    self._enter(State.IDLE)
+                else:
+                    self._set_alert(f"Reset ignored in {self.state.value}: reset leaves ERROR, SAFE_HOLD or DONE.", ALERT_WARN)
+            elif cmd == "assembly_done":
+                if self.state is State.ASSEMBLY:
+                    self._enter(State.RELEASE)
+                else:
+                    self._set_alert(f"'Assembly done' ignored: the robot is in {self.state.value}, not ASSEMBLY.", ALERT_WARN)
+            else:
+                self._set_alert(f"Unknown command {cmd!r} ignored.", ALERT_WARN)
+
+    def _start(self, spec: TaskSpec | None) -> None:
+        if self.state not in (State.IDLE, State.DONE):
+            self._set_alert(f"Start ignored: the robot is in {self.state.value}.", ALERT_WARN)
+            return
+        try:
+            self.spec = (spec or TaskSpec()).validated()
+        except TaskSpecError as e:
+            self._set_alert(f"Start refused: {e}", ALERT_ERROR)
+            return
+        self.grasp, self.approach, self.target_pose = None, None, None
+        self._enter(State.APPROACH)
+
+    # ================================================================== jobs
+
+    def _submit(self, what: str, fn: Callable[[], Any], on_done: Callable[[Any], None]) -> None:
+        self._job = _Job(self.planner.submit(fn), self.tick + self.delay_ticks, on_done, what)
+
+    def _poll_job(self) -> None:
+        job = self._job
+        if job is None or self.tick < job.due:
+            return
+        if not job.future.done() and not self.deterministic:
+            return
+        self._job = None
+        try:
+            result = job.future.result()
+        except Exception as e:  # a failed job is a failed initialisation: ERROR, as the thesis
+            self._error(f"{job.what} failed: {e}")
+            return
+        job.on_done(result)
+
+    # ================================================================== states
+
+    def _step_state(self) -> None:
+        handler = {
+            State.APPROACH: self._approach,
+            State.PRE_GRASP: self._pre_grasp,
+            State.GRASP: self._grasp,
+            State.LIFT: self._lift,
+            State.REORIENTATION: self._reorientation,
+            State.ALIGNMENT: self._tracking,
+            State.ASSEMBLY: self._tracking,
+            State.RELEASE: self._release,
+            State.RETREAT: self._retreat,
+        }.get(self.state)
+        feedback = list(self._feedback)
+        self._feedback.clear()
+        for fb in feedback:
+            self._handle_feedback(fb)
+        if handler is not None and self.state in ACTIVE_STATES:
+            handler()
+
+    def _handle_feedback(self, fb: str) -> None:
+        if fb == "gripper_failure" and self.state in ACTIVE_STATES:
+            self._error("the gripper reported gripper_failure")
+            return
+        if self._gripper_expect is not None and fb == self._gripper_expect:
+            self._gripper_expect = None
+
+    def _send_gripper(self, command: str, expect: str) -> None:
+        self.gripper_outbox.append(command)
+        self._gripper_expect = expect
+        self._gripper_sent_tick = self.tick
+
+    def _gripper_waiting(self) -> bool:
+        """True while a gripper command is outstanding; ERROR once it takes too long."""
+        if self._gripper_expect is None:
+            return False
+        if (self.tick - self._gripper_sent_tick) * self.dt > self.gripper_timeout:
+            self._error(f"no {self._gripper_expect} from gripper_node within {self.gripper_timeout:g} s")
+        return True
+
+    def _fresh_pose(self, body: str) -> pin.SE3 | None:
+        entry = self.mocap.get(body)
+        if entry is None or self.sample is None or self.sample.stamp - entry[0] > self.mocap_max_age:
+            return None
+        return entry[1]
+
+    def _plan_segment(self, what: str, pose_fn: Callable[[], pin.SE3], posture: bool,
+                      near_person: bool = False) -> None:
+        """Submit IK for the pose ``pose_fn`` builds; on success start an offline segment to it,
+        at the reduced tool speed when ``near_person``."""
+        seed = self.traj.q_d.copy()
+
+        def job() -> tuple[pin.SE3, np.ndarray | None]:
+            pose = pose_fn()
+            return pose, self.executor.solve(pose, seed, posture=posture)
+
+        def done(result: tuple[pin.SE3, np.ndarray | None]) -> None:
+            pose, q = result
+            if q is None:
+                self._error(f"no inverse kinematics solution for the {what} pose")
+                return
+            self._start_segment(what, pose, q, self._tool_scale(q) if near_person else None)
+
+        self._submit(f"planning the {what} pose", job, done)
+        self._segment_planned = True
+
+    def _start_segment(self, what: str, pose: pin.SE3, q: np.ndarray, velocity_scale: float | None) -> None:
+        try:
+            self.traj.plan(q, velocity_scale=velocity_scale)
+        except TrajectoryError as e:
+            self._error(f"the {what} trajectory could not be initialised: {e}")
+            return
+        self.target_pose = pose
+        self.segment_events += 1
+
+    def _segment_finished(self) -> bool:
+        return self._segment_planned and self._job is None and self.traj.done
+
+    def _approach(self) -> None:
+        # Algorithm 3: q_start, the grasp QP (Algorithm 2), INITPICKOBJECT (Algorithm 1).
+        if not self._segment_planned:
+            assert self.spec is not None and self.sample is not None
+            profile = self._fresh_pose("robot_profile")
+            if profile is None:
+                self._error("the robot-held profile is not seen by motion capture")
+                return
+            x_g = self.executor.position_grasp(self.spec)
+            ee_start = self.kin.forward_kinematics(self.sample.q)
+            pose, grasp = self.executor.pick_pose(profile, x_g, ee_start)
+            self.grasp = grasp
+            self._send_gripper("open", "home_reached")
+            self._plan_segment("approach", lambda: pose, posture=True)
+            return
+        if self._segment_finished() and not self._gripper_waiting():
+            self._enter(State.PRE_GRASP)
+
+    def _planned_ee(self) -> pin.SE3:
+        """The end-effector pose at the end of the active segment (the intended pose, not the measured)."""
+        return self.kin.forward_kinematics(self.traj.target)
+
+    def _pre_grasp(self) -> None:
+        # Algorithm 4: down 0.20 m keeping the orientation. From the planned pose rather than the
+        # measured one, so tracking errors do not add up into the targets.
+        if not self._segment_planned:
+            ee = self._planned_ee()
+            self._plan_segment("pre-grasp", lambda: self.executor.pre_grasp_pose(ee), posture=False)
+        elif self._segment_finished():
+            self._enter(State.GRASP)
+
+    def _grasp(self) -> None:
+        # Listing A.3: command the grasp, wait for grasp_reached.
+        if not self._segment_planned:
+            self._send_gripper("grasp", "grasp_reached")
+            self._segment_planned = True
+        elif not self._gripper_waiting() and self.state is State.GRASP:
+            assert self.spec is not None
+            self._enter(next_state(self.spec, State.GRASP))
+
+    def _lift(self) -> None:
+        # Algorithm 5: up 0.15 m.
+        if not self._segment_planned:
+            ee = self._planned_ee()
+            self._plan_segment("lift", lambda: self.executor.lift_pose(ee), posture=False)
+        elif self._segment_finished():
+            assert self.spec is not None
+            self._enter(next_state(self.spec, State.LIFT))
+
+    def _reorientation(self) -> None:
+        # Algorithm 6 (INITVERTICALOBJECT).
+        if not self._segment_planned:
+            assert self.spec is not None
+            profile = self._fresh_pose("robot_profile")
+            if profile is None:
+                self._error("the robot-held profile is not seen by motion capture")
+                return
+            ee = self._planned_ee()
+            spec = self.spec
+            self._plan_segment("reorientation", lambda: self.executor.vertical_pose(profile, ee, spec), posture=True)
+        elif self._segment_finished():
+            self._enter(State.ALIGNMENT)
+
+    def _tracking(self) -> None:
+        """ALIGNMENT and ASSEMBLY: follow the person's profile on every motion-capture frame."""
+        assert self.spec is not None and self.grasp is not None and self.sample is not None
+        if self.human_filtered is None or self.sample.stamp - self.human_filtered[0] > self.mocap_max_age:
+            if not self._segment_planned:
+                self._set_alert("Present your profile: the robot does not see it.", ALERT_WARN)
+            return
+        if not self._segment_planned:
+            self._init_alignment()
+            return
+        if self._job is None and self._human_version != self._retargeted_version:
+            self._retarget()
+        if self.state is State.ALIGNMENT and self._job is None and self.target_pose is not None and self._aligned():
+            self._enter(State.ASSEMBLY)
+            self._segment_planned = True
+
+    def _init_alignment(self) -> None:
+        # Algorithm 7 (INITALIGNOBJECT) with Eq. 5.3: every approach, keep the feasible one nearest
+        # the current joints, and pin it so later retargets never flip the approach.
+        assert self.spec is not None and self.grasp is not None and self.human_filtered is not None
+        human = self.human_filtered[1]
+        ee_start = self._planned_ee()
+        seed = self.traj.q_d.copy()
+        spec, grasp = self.spec, self.grasp
+        version = self._human_version
+
+        def job() -> tuple[Any, np.ndarray | None]:
+            best = None
+            for cand in self.executor.align_candidates(human, ee_start, grasp, spec):
+                q = self.executor.solve(cand.ee_pose, seed, posture=True)
+                if q is not None and (best is None or np.linalg.norm(q - seed) < np.linalg.norm(best[1] - seed)):
+                    best = (cand, q)
+            return best if best is not None else (None, None)
+
+        def done(result: tuple[Any, np.ndarray | None]) -> None:
+            cand, q = result
+            if cand is None:
+                self._error("no inverse kinematics solution to align with the person's profile")
+                return
+            self.approach = cand.approach
+            self._retargeted_version = version
+            self._last_retarget_pose = human
+            scale = self._tool_scale(q)
+            self._start_segment("alignment", cand.ee_pose, q, scale)
+
+        self._submit("planning the alignment", job, done)
+        self._segment_planned = True
+
+    def _retarget(self) -> None:
+        assert self.human_filtered is not None and self.spec is not None and self.grasp is not None
+        human = self.human_filtered[1]
+        version = self._human_version
+        last = self._last_retarget_pose
+        if last is not None:
+            d = last.actInv(human)
+            if np.linalg.norm(d.translation) < self.retarget_pos and np.linalg.norm(pin.log3(d.rotation)) < self.retarget_rot:
+                self._retargeted_version = version
+                return
+        seed = self.traj.target.copy()
+        ee_start = self._planned_ee()
+        spec, grasp, approach = self.spec, self.grasp, self.approach
+
+        def job() -> tuple[Any, np.ndarray | None]:
+            for cand in self.executor.align_candidates(human, ee_start, grasp, spec):
+                if cand.approach == approach:
+                    return cand, self.executor.solve(cand.ee_pose, seed, posture=False)
+            return None, None
+
+        def done(result: tuple[Any, np.ndarray | None]) -> None:
+            cand, q = result
+            self._retargeted_version = version
+            if q is None:
+                # One unreachable frame is held over: the segment goes on to the last target.
+                self._set_alert("The person's profile is out of reach: holding the last target.", ALERT_WARN)
+                return
+            self._last_retarget_pose = human
+            self.traj.retarget(q, velocity_scale=self._tool_scale(q))
+            self.target_pose = cand.ee_pose
+            self.segment_events += 1
+
+        self._submit("retargeting", job, done)
+
+    def _tool_scale(self, q_target: np.ndarray) -> float:
+        return tool_speed_scale(self.kin, self.traj.q_d, q_target, self.tool_speed_near_person, self.limits.dq_max)
+
+    def _aligned(self) -> bool:
+        """ALIGNMENT -> ASSEMBLY: the end-effector reached the alignment pose, or contact took it up."""
+        assert self.sample is not None and self.target_pose is not None
+        ee = self.sample.O_T_EE if self.sample.O_T_EE is not None else self.kin.forward_kinematics(self.sample.q)
+        d = ee.actInv(self.target_pose)
+        reached = (self.traj.done and np.linalg.norm(d.translation) < self.align_pos_tol
+                   and np.linalg.norm(pin.log3(d.rotation)) < self.align_rot_tol)
+        contact = self.traj.done and np.linalg.norm(self.sample.F_ext[:3]) > self.contact_force
+        return bool(reached or contact)
+
+    def _release(self) -> None:
+        if not self._segment_planned:
+            self._send_gripper("open", "home_reached")
+            self._segment_planned = True
+        elif not self._gripper_waiting() and self.state is State.RELEASE:
+            self._enter(State.RETREAT)
+
+    def _retreat(self) -> None:
+        # Back out along the approach axis, clear of the assembled profiles.
+        if not self._segment_planned:
+            ee = self._planned_ee()
+            back = pin.SE3(ee.rotation, ee.translation - self.retreat_distance * ee.rotation[:, 2])
+            self._plan_segment("retreat", lambda: back, posture=False, near_person=True)
+        elif self._segment_finished():
+            self._enter(State.DONE)

@@ -1,0 +1,146 @@
+"""The gripper: the Robotiq 2F-85 driver interface and gripper_node's protocol (thesis 5.1.2).
+
+The controller sends "open", "close" or "grasp"; gripper_node calls the driver's
+``go_to(width_mm, speed_mm_s, force_n)`` (the thesis fixes speed and force at 100 mm/s and 100 N,
+Eq. 5.2) and reports one of home_reached, close_reached, grasp_reached or gripper_failure, judged by
+whether the opening matches the goal within 1 mm. A grasp aims a few millimetres inside the profile's
+width so the fingers stall on it at the force limit; it is reached when the fingers stalled on an
+object at the profile's width, and it fails when they close on nothing.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+# Robotiq 2F-85 (thesis Table 4.3).
+WIDTH_RANGE_MM = (0.0, 85.0)
+SPEED_RANGE_MM_S = (20.0, 150.0)
+FORCE_RANGE_N = (20.0, 235.0)
+
+COMMANDS = ("open", "close", "grasp")
+FEEDBACK = ("home_reached", "close_reached", "grasp_reached", "gripper_failure")
+
+
+class GripperError(RuntimeError):
+    """A refused gripper command or a driver fault."""
+
+
+def validate_go_to(width_mm: float, speed_mm_s: float, force_n: float) -> None:
+    """Raise GripperError unless the values are inside the 2F-85's ranges (Table 4.3)."""
+    for label, value, (lo, hi), unit in (
+        ("width", width_mm, WIDTH_RANGE_MM, "mm"),
+        ("speed", speed_mm_s, SPEED_RANGE_MM_S, "mm/s"),
+        ("force", force_n, FORCE_RANGE_N, "N"),
+    ):
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise GripperError(f"go_to {label} {value!r} is not a number") from None
+        if not lo <= v <= hi:
+            raise GripperError(f"go_to {label} {v:g} {unit} is outside the 2F-85's {lo:g}-{hi:g} {unit}")
+
+
+@dataclass(frozen=True)
+class GripperState:
+    """What a driver reports: opening [mm], the active goal, and the Robotiq status bits."""
+
+    width_mm: float
+    goal_width_mm: float
+    moving: bool
+    object_detected: bool
+    activated: bool = True
+    fault: str = ""
+
+
+class GripperDriver(ABC):
+    """A Robotiq 2F-85 driver: the emulation in franka_sim, or a real one."""
+
+    @abstractmethod
+    def go_to(self, width_mm: float, speed_mm_s: float, force_n: float) -> None:
+        """Move the fingers to ``width_mm`` at ``speed_mm_s``, stopping on an object at ``force_n``."""
+
+    @abstractmethod
+    def status(self) -> GripperState | None:
+        """The latest status, or None if none has arrived yet."""
+
+
+@dataclass(frozen=True)
+class GripperParams:
+    """gripper_node's settings (config ``gripper``)."""
+
+    open_width_mm: float = 85.0
+    close_width_mm: float = 0.0
+    speed_mm_s: float = 100.0
+    force_n: float = 100.0
+    profile_width_mm: float = 20.0
+    squeeze_mm: float = 5.0
+    tolerance_mm: float = 1.0
+    grasp_tolerance_mm: float = 2.0
+    timeout_s: float = 5.0
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any]) -> "GripperParams":
+        section = dict(cfg.get("gripper", {}))
+        if "profile_width_mm" not in section and "profiles" in cfg:
+            section["profile_width_mm"] = 1000.0 * float(cfg["profiles"]["robot"]["width"])
+        return cls(**section)
+
+
+class GripperCommandTracker:
+    """Turns one command into a go_to and judges its completion from the driver's status."""
+
+    def __init__(self, params: GripperParams) -> None:
+        self.params = params
+        self.command: str | None = None
+        self._t0 = 0.0
+        self._seen_motion = False
+
+    def goal(self, command: str) -> tuple[float, float, float]:
+        """(width_mm, speed_mm_s, force_n) of a command; GripperError for an unknown one."""
+        p = self.params
+        if command == "open":
+            width = p.open_width_mm
+        elif command == "close":
+            width = p.close_width_mm
+        elif command == "grasp":
+            width = max(p.profile_width_mm - p.squeeze_mm, WIDTH_RANGE_MM[0])
+        else:
+            raise GripperError(f"unknown gripper command {command!r}: use one of {COMMANDS}")
+        validate_go_to(width, p.speed_mm_s, p.force_n)
+        return width, p.speed_mm_s, p.force_n
+
+    def start(self, command: str, t: float) -> tuple[float, float, float]:
+        """Begin tracking ``command`` at time ``t`` [s]; returns the go_to arguments."""
+        goal = self.goal(command)
+        self.command, self._t0, self._seen_motion = command, t, False
+        return goal
+
+    def update(self, status: GripperState | None, t: float) -> str | None:
+        """The feedback once the command completed or failed, else None."""
+        if self.command is None:
+            return None
+        p = self.params
+        result: str | None = None
+        if status is not None and status.fault:
+            result = "gripper_failure"
+        elif t - self._t0 > p.timeout_s:
+            result = "gripper_failure"
+        elif status is not None:
+            self._seen_motion |= status.moving
+            settled = not status.moving
+            goal, _, _ = self.goal(self.command)
+            if settled and (self._seen_motion or abs(status.width_mm - goal) <= p.tolerance_mm):
+                if self.command == "grasp":
+                    on_profile = abs(status.width_mm - p.profile_width_mm) <= p.grasp_tolerance_mm
+                    result = "grasp_reached" if status.object_detected and on_profile else "gripper_failure"
+                elif status.object_detected and self.command == "close":
+                    result = "grasp_reached"
+                elif abs(status.width_mm - goal) <= p.tolerance_mm:
+                    result = "home_reached" if self.command == "open" else "close_reached"
+                else:
+                    result = "gripper_failure"
+        if result is not None:
+            self.command = None
+        return result

@@ -1,0 +1,248 @@
+"""controller_node: the ROS shell around hri_assembly_task.controller.Controller.
+
+It answers every robot sample (/franka_state_controller/franka_states) with a torque (or joint
+position) command stamped like the sample, feeds the controller the motion-capture frames brought
+into panda_link0 through tf2, the operator's TaskInfo commands and gripper_node's feedback, and
+publishes the status (TaskInfo), the telemetry (Data), the target pose and the planned path.
+
+In lockstep the simulator says in each sample how many motion-capture frames it had published; the
+node waits until it has received as many before it steps the controller, so a run repeats exactly.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from hri_assembly_task.msg import Data, FrankaState, TaskInfo
+
+from ..controller import Controller, RobotSample
+from ..planning import ThreadPlanner
+from .convert import (MessageError, column_major_to_se3, fill_task_info, pose_to_se3, se3_to_pose,
+                      spec_from_task_info, transform_to_se3, wrench_from_array)
+from .params import node_config
+
+
+class ControllerNode:
+    def __init__(self) -> None:
+        cfg = node_config()
+        self.cfg = cfg
+        ros_cfg = cfg["controller"]["ros"]
+        self.lockstep = bool(rospy.get_param("~lockstep", True))
+        self.mode = str(rospy.get_param("~mode", cfg["controller"]["mode"]))
+        if self.mode not in ("impedance", "position"):
+            raise ValueError(f"~mode must be 'impedance' or 'position', got {self.mode!r}")
+        self.base_frame = cfg["robot"]["base_frame"]
+        self.mocap_frame = cfg["controller"]["ros"]["mocap_frame"]
+        self.sync_timeout = float(ros_cfg["lockstep_sync_timeout"])
+        self.data_every = max(1, int(round(1.0 / (float(ros_cfg["data_rate"]) * cfg["controller"]["dt"]))))
+        self.arm_joints = list(cfg["robot"]["arm_joints"])
+
+        self.controller = Controller(cfg, planner=ThreadPlanner(), deterministic=self.lockstep)
+
+        self.tf_buffer = tf2_ros.Buffer()
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.base_T_mocap: pin.SE3 | None = None
+        self._tf_warned = 0.0
+
+        self._mocap_cv = threading.Condition()
+        self._mocap_queue: list[tuple[float, str, Any]] = []
+        self._mocap_counts: dict[str, int] = {}
+        self._bodies = list(ros_cfg["mocap_bodies"])
+        for body in self._bodies:
+            self._mocap_counts[body] = 0
+            rospy.Subscriber(f"/mocap_node/{body}/pose", PoseStamped, self._on_mocap, callback_args=body,
+                             queue_size=100, tcp_nodelay=True)
+
+        self.pub_effort = rospy.Publisher("/franka_control/effort_command", JointState, queue_size=1, tcp_nodelay=True)
+        self.pub_position = rospy.Publisher("/franka_control/position_command", JointState, queue_size=1, tcp_nodelay=True)
+        self.pub_data = rospy.Publisher("/hri_assembly_task/data", Data, queue_size=200, tcp_nodelay=True)
+        self.pub_status = rospy.Publisher("/hri_assembly_task/task_status", TaskInfo, queue_size=10, latch=True)
+        self.pub_target = rospy.Publisher("/hri_assembly_task/target_pose", PoseStamped, queue_size=1, latch=True)
+        self.pub_path = rospy.Publisher("/hri_assembly_task/planned_path", Path, queue_size=1, latch=True)
+        self.pub_gripper = rospy.Publisher("/gripper_node/command", String, queue_size=10, latch=False)
+        rospy.Subscriber("/hri_assembly_task/task_command", TaskInfo, self._on_command, queue_size=20)
+        rospy.Subscriber("/gripper_node/feedback", String, self._on_gripper_feedback, queue_size=20)
+
+        self._cmd = JointState(name=self.arm_joints)
+        self._data = Data()
+        self._status_lock = threading.Lock()
+        self._last_status: tuple[Any, ...] | None = None
+        self._last_segment = -1
+        self._last_path_wall = 0.0
+        self._sample_count = 0
+        self.tick_times: list[float] = []
+        self._keep_tick_times = bool(rospy.get_param("~record_tick_times", False))
+
+        rospy.Subscriber("/franka_state_controller/franka_states", FrankaState, self._on_state,
+                         queue_size=10, tcp_nodelay=True)
+        threading.Thread(target=self._status_loop, name="status", daemon=True).start()
+        rospy.loginfo("controller_node: %s control, %s; waiting for robot samples",
+                      self.mode, "lockstep" if self.lockstep else "real time")
+
+    # ------------------------------------------------------------------ inputs
+
+    def _on_command(self, msg: TaskInfo) -> None:
+        spec = spec_from_task_info(msg) if msg.command == TaskInfo.CMD_START else None
+        self.controller.command(msg.command, spec)
+
+    def _on_gripper_feedback(self, msg: String) -> None:
+        self.controller.on_gripper_feedback(msg.data)
+
+    def _on_mocap(self, msg: PoseStamped, body: str) -> None:
+        with self._mocap_cv:
+            self._mocap_queue.append((msg.header.stamp.to_sec(), body, msg))
+            self._mocap_counts[body] += 1
+            self._mocap_cv.notify_all()
+
+    def _calibration(self) -> pin.SE3 | None:
+        """panda_link0 <- world, the static calibration chain (thesis 5.1.3), looked up once."""
+        if self.base_T_mocap is None:
+            try:
+                t = self.tf_buffer.lookup_transform(self.base_frame, self.mocap_frame, rospy.Time(0))
+                self.base_T_mocap = transform_to_se3(t.transform)
+            except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+                now = time.monotonic()
+                if now - self._tf_warned > 2.0:
+                    self._tf_warned = now
+                    rospy.logerr("controller_node: no calibration transform %s -> %s on tf: motion-capture "
+                                 "frames are ignored until it is published", self.mocap_frame, self.base_frame)
+        return self.base_T_mocap
+
+    def _sync_mocap(self, msg: FrankaState) -> list[tuple[float, str, Any]]:
+        """The frames to apply before this sample; in lockstep, waits for every frame the simulator sent."""
+        expected = dict(zip(msg.mocap_bodies, msg.mocap_frames)) if self.lockstep else {}
+        deadline = time.monotonic() + self.sync_timeout
+        with self._mocap_cv:
+            while any(self._mocap_counts.get(b, n) < n for b, n in expected.items() if b in self._mocap_counts):
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    rospy.logwarn_throttle(5.0, "controller_node: lockstep motion-capture frames late; going on")
+                    break
+                self._mocap_cv.wait(left)
+            frames, self._mocap_queue = self._mocap_queue, []
+        frames.sort(key=lambda f: (f[0], f[1]))
+        return frames
+
+    def _apply_mocap(self, frames: list[tuple[float, str, Any]]) -> None:
+        if not frames:
+            return
+        base_T_mocap = self._calibration()
+        if base_T_mocap is None:
+            return
+        for stamp, body, msg in frames:
+            try:
+                pose = pose_to_se3(msg.pose)
+            except MessageError as e:
+                rospy.logwarn_throttle(1.0, "controller_node: %s frame rejected: %s", body, e)
+                continue
+            self.controller.on_mocap(body, base_T_mocap * pose, stamp)
+
+    # ------------------------------------------------------------------ the 1 kHz sample
+
+    def _on_state(self, msg: FrankaState) -> None:
+        t0 = time.perf_counter()
+        self._apply_mocap(self._sync_mocap(msg))
+        sample = RobotSample(
+            stamp=msg.header.stamp.to_sec(), q=np.array(msg.q), dq=np.array(msg.dq), tau_J=np.array(msg.tau_J),
+            O_T_EE=column_major_to_se3(msg.O_T_EE), F_ext=np.array(msg.O_F_ext_hat_K),
+            robot_mode=msg.robot_mode, errors=msg.current_errors,
+        )
+        out = self.controller.update(sample)
+        cmd = self._cmd
+        cmd.header.stamp = msg.header.stamp
+        if self.mode == "impedance":
+            cmd.effort = out.tau.tolist()
+            self.pub_effort.publish(cmd)
+        else:
+            cmd.position = out.q_d.tolist()
+            cmd.velocity = out.dq_d.tolist()
+            self.pub_position.publish(cmd)
+        if self._keep_tick_times:
+            self.tick_times.append(time.perf_counter() - t0)
+        self._sample_count += 1
+        if self._sample_count % self.data_every == 0:
+            self._publish_data(msg, sample, out)
+        while self.controller.gripper_outbox:
+            self.pub_gripper.publish(String(self.controller.gripper_outbox.popleft()))
+        self._publish_status(on_change_only=True)
+        self._publish_plan(msg.header.stamp)
+
+    def _publish_data(self, msg: FrankaState, sample: RobotSample, out: Any) -> None:
+        d = self._data
+        d.header.stamp = msg.header.stamp
+        d.state = self.controller.state.value
+        d.q, d.dq, d.tau_measured = msg.q, msg.dq, msg.tau_J
+        d.q_d, d.dq_d, d.ddq_d, d.tau_cmd = out.q_d.tolist(), out.dq_d.tolist(), out.ddq_d.tolist(), out.tau.tolist()
+        se3_to_pose(out.ee_pose_d, d.ee_pose_d)
+        se3_to_pose(sample.O_T_EE, d.ee_pose)
+        wrench_from_array(sample.F_ext, d.wrench_ext)
+        self.pub_data.publish(d)
+
+    def _publish_plan(self, stamp: rospy.Time) -> None:
+        c = self.controller
+        if c.segment_events == self._last_segment or c.target_pose is None:
+            return
+        now = time.monotonic()
+        if now - self._last_path_wall < 0.1:
+            return
+        self._last_segment, self._last_path_wall = c.segment_events, now
+        target = PoseStamped()
+        target.header.stamp, target.header.frame_id = stamp, self.base_frame
+        se3_to_pose(c.target_pose, target.pose)
+        self.pub_target.publish(target)
+        path = Path()
+        path.header = target.header
+        for q in c.traj.path(30):
+            p = PoseStamped(header=target.header)
+            se3_to_pose(c.kin.forward_kinematics(q), p.pose)
+            path.poses.append(p)
+        self.pub_path.publish(path)
+
+    # ------------------------------------------------------------------ status
+
+    def _publish_status(self, on_change_only: bool) -> None:
+        s = self.controller.status()
+        key = (s.state, s.alert, s.alert_level, s.collaborative_mode, s.step)
+        with self._status_lock:
+            if on_change_only and key == self._last_status:
+                return
+            self._last_status = key
+            msg = TaskInfo()
+            msg.header.stamp = rospy.Time.now()
+            fill_task_info(msg, s.spec)
+            msg.state, msg.previous_state = s.state.value, s.previous_state.value
+            msg.step, msg.steps = s.step, s.steps
+            msg.alert, msg.alert_level, msg.collaborative_mode = s.alert, s.alert_level, s.collaborative_mode
+            self.pub_status.publish(msg)
+
+    def _status_loop(self) -> None:
+        """Status at 10 Hz of wall time, so the GUI sees the controller alive even with the clock stopped."""
+        while not rospy.is_shutdown():
+            self._publish_status(on_change_only=False)
+            time.sleep(0.1)
+
+    def shutdown(self) -> None:
+        self.controller.planner.shutdown()
+        if self._keep_tick_times and self.tick_times:
+            us = np.array(self.tick_times) * 1e6
+            rospy.loginfo("controller_node: tick compute p50 %.0f us, p99 %.0f us over %d ticks",
+                          np.percentile(us, 50), np.percentile(us, 99), len(us))
+
+
+def main() -> None:
+    rospy.init_node("controller")
+    node = ControllerNode()
+    rospy.on_shutdown(node.shutdown)
+    rospy.spin()
+

@@ -1,0 +1,71 @@
+"""Conversions between ROS messages and the core's types (pinocchio SE3, numpy, dataclasses)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from geometry_msgs.msg import Pose, Wrench
+
+from ..task import TaskSpec
+
+
+class MessageError(ValueError):
+    """A message with values the core must not act on (NaN, a non-unit quaternion, ...)."""
+
+
+def pose_to_se3(p: Pose, unit_tolerance: float = 1e-3) -> pin.SE3:
+    """A geometry_msgs/Pose as SE3; MessageError for NaN or a quaternion whose norm is off by more than ``unit_tolerance``."""
+    t = np.array([p.position.x, p.position.y, p.position.z])
+    q = np.array([p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z])
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(q))):
+        raise MessageError("pose has non-finite values")
+    n = float(np.linalg.norm(q))
+    if abs(n - 1.0) > unit_tolerance:
+        raise MessageError(f"pose quaternion is not unit (norm {n:.4f})")
+    w, x, y, z = q / n
+    return pin.SE3(pin.Quaternion(w, x, y, z).toRotationMatrix(), t)
+
+
+def se3_to_pose(T: pin.SE3, out: Pose | None = None) -> Pose:
+    """An SE3 as geometry_msgs/Pose (filled into ``out`` if given)."""
+    msg = out if out is not None else Pose()
+    x, y, z = (float(v) for v in T.translation)
+    msg.position.x, msg.position.y, msg.position.z = x, y, z
+    qv = pin.Quaternion(T.rotation)
+    qv.normalize()
+    msg.orientation.w, msg.orientation.x, msg.orientation.y, msg.orientation.z = qv.w, qv.x, qv.y, qv.z
+    return msg
+
+
+def transform_to_se3(t: Any) -> pin.SE3:
+    """A geometry_msgs/Transform as SE3."""
+    q = t.rotation
+    return pin.SE3(pin.Quaternion(q.w, q.x, q.y, q.z).normalized().toRotationMatrix(),
+                   np.array([t.translation.x, t.translation.y, t.translation.z]))
+
+
+def column_major_to_se3(m: Any) -> pin.SE3:
+    """libfranka's O_T_EE (16 values, column-major 4x4) as SE3."""
+    M = np.asarray(m, dtype=float).reshape(4, 4, order="F")
+    return pin.SE3(M[:3, :3], M[:3, 3].copy())
+
+
+def wrench_from_array(w: np.ndarray, out: Wrench | None = None) -> Wrench:
+    msg = out if out is not None else Wrench()
+    msg.force.x, msg.force.y, msg.force.z, msg.torque.x, msg.torque.y, msg.torque.z = (float(v) for v in w[:6])
+    return msg
+
+
+def spec_from_task_info(msg: Any) -> TaskSpec:
+    """The task selection of a TaskInfo (not validated)."""
+    return TaskSpec(task=msg.task or "L", t_percentage=msg.t_percentage, assignment=msg.assignment or "HumV_RobH",
+                    hand=msg.hand or "right", table_side=msg.table_side or "front")
+
+
+def fill_task_info(msg: Any, spec: TaskSpec | None) -> Any:
+    if spec is not None:
+        msg.task, msg.t_percentage, msg.assignment = spec.task, float(spec.t_percentage), spec.assignment
+        msg.hand, msg.table_side = spec.hand, spec.table_side
+    return msg
