@@ -40,3 +40,47 @@ kinematics:
     restarts: 12                    # extra attempts from random postures when the seed fails [-]
     restart_seed: 0                 # RNG seed of those postures, so IK is deterministic
     limit_margin: 0.0               # keep this far inside the position limits [rad]
+
+# Grasp coordinate along the robot-held profile, thesis 3.2 (Eq. 3.1-3.3) and Algorithm 2.
+grasp:
+  c_s: 0.07                     # [m] margin at the sensor (marker-base) end, Eq. 3.1a
+  c_a: 0.08                     # [m] margin at the assembly end, Eq. 3.1b
+  delta: 0.02                   # [m] preferred grasp this far inside the margin, Eq. 3.2
+  qp_eps: 1.0e-12               # [-] PIQP's absolute / relative tolerance (its default 1e-8 leaves x ~1e-7 m off)
+
+# Target poses of the task's states, thesis 5.2.
+subtasks:
+  approach_offset: 0.20         # [m] APPROACH pose above the grasp point along z_world (Algorithm 1)
+  pre_grasp_depth: 0.20         # [m] PRE-GRASP: down along z_world (Algorithm 4)
+  lift_height: 0.15             # [m] LIFT: up along z_world (Algorithm 5)
+  retreat_distance: 0.10        # [m] after ASSEMBLY, back along -z_ee once the gripper opened (issue #4; not in the thesis)
+  max_profile_tilt_deg: 20.0    # [deg] the robot's profile must lie on the table, z_r within this of vertical (ours)
+
+# Ruckig segments (thesis 4.4.2, 5.1.4): fractions of Table 4.1's limits, for every segment.
+# The thesis stretched its segments to 3-7 s (Listings A.1-A.6) and took 32.5 s for the whole
+# L-shape task (Table 6.1); time-optimal segments at these fractions finish it in well under 25 s.
+trajectory:
+  velocity_scale: 0.5           # [-] of dq_max
+  acceleration_scale: 0.3       # [-] of ddq_max
+  jerk_scale: 0.05              # [-] of dddq_max (375-500 rad/s^3: smooth enough for the impedance loop to follow)
+  tool_speed_near_person: 0.25  # [m/s] panda_ee speed cap in ALIGNMENT / ASSEMBLY: ISO 10218-1 reduced speed
+
+# Filter on the tracked human-held profile (tracking.PoseFilter). Tremor 6-12 Hz, 50-200 um RMS;
+# OptiTrack jitter ~0.05 mm (docs: reference.md). A Butterworth (zeta = 1/sqrt(2)) at 2.2 Hz
+# attenuates 8 Hz by 22 dB and delays slow motion by sqrt(2)/(2 pi f_n) = 0.10 s.
+tracking:
+  cutoff_hz: 2.2                # [Hz] natural frequency f_n (the -3 dB cut-off for the Butterworth)
+  damping_ratio: 0.7071067811865476   # [-] 1/sqrt(2): Butterworth; 1: critically damped
+  deadband_position: 0.0003     # [m] a held-still profile gives a still target (filtered tremor is ~20 um)
+  deadband_angle_deg: 0.05      # [deg]
+
+# Joint-space control (thesis 3.5).
+control:
+  impedance:
+    # Franka's joint_impedance_example_controller gains (franka_ros), thesis Eq. 3.4.
+    stiffness: [600.0, 600.0, 600.0, 600.0, 250.0, 150.0, 50.0]    # [Nm/rad]
+    damping: [50.0, 50.0, 50.0, 20.0, 20.0, 20.0, 10.0]            # [Nm s/rad]
+    inertia_feedforward: false  # add M(q) ddq_d (beyond the thesis)
+  position:
+    limit_scale: 0.9            # [-] fraction of Table 4.1's dq/ddq/dddq limits the position command may use
+    brake_scale: 0.5            # [-] braking deceleration toward a jumped reference, fraction of the acceleration limit

@@ -1,0 +1,204 @@
+"""Joint-space control laws: the thesis' joint impedance controller (3.5, Eq. 3.4, 3.5) and its
+position controller, as franka_ros' example controllers shape them.
+
+Torques are gravity-free: the Panda compensates the gravity of arm and gripper itself (thesis 3.5),
+and franka_sim, standing in for it, adds g(q) on its side.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping
+
+import numpy as np
+
+from .config import JointLimits
+
+_DOFS = 7
+
+
+class ControlError(ValueError):
+    """Invalid input to a control law (wrong shape, NaN or infinite values, bad gains)."""
+
+
+def _vec(value: Any, name: str) -> np.ndarray:
+    arr = np.asarray(value, dtype=float).reshape(-1)
+    if arr.shape != (_DOFS,):
+        raise ControlError(f"{name}: expected 7 values, got shape {np.shape(value)}")
+    if not np.all(np.isfinite(arr)):
+        raise ControlError(f"{name}: non-finite values {arr}")
+    return arr
+
+
+def rate_limit(tau: np.ndarray, tau_prev: np.ndarray, max_delta: np.ndarray) -> np.ndarray:
+    """Torque-rate limiting, Eq. 3.5: tau_prev + clip(tau - tau_prev, -max_delta, max_delta) [Nm]."""
+    return tau_prev + np.clip(tau - tau_prev, -max_delta, max_delta)
+
+
+def saturate(tau: np.ndarray, tau_max: np.ndarray) -> np.ndarray:
+    """Clip each torque to [-tau_max, tau_max] [Nm] (Table 4.1)."""
+    return np.clip(tau, -tau_max, tau_max)
+
+
+class JointImpedanceController:
+    """tau = c(q, dq) + K (q_d - q) + D (dq_d - dq) [+ M(q) ddq_d], thesis Eq. 3.4.
+
+    Then the torque-rate limit of Eq. 3.5 (dtau_max dt per sample: 1 Nm per 1 ms) and saturation
+    to tau_max. ``inertia_feedforward`` adds M(q) ddq_d, beyond the thesis: the desired
+    acceleration then costs no tracking error, at the same stiffness.
+
+    Args:
+        stiffness: K, diagonal [Nm/rad] (Franka's example: 600, 600, 600, 600, 250, 150, 50).
+        damping: D, diagonal [Nm s/rad] (Franka's example: 50, 50, 50, 20, 20, 20, 10).
+        limits: Table 4.1 (tau_max, dtau_max).
+        dt: control period [s].
+    """
+
+    def __init__(
+        self,
+        stiffness: Any,
+        damping: Any,
+        limits: JointLimits,
+        dt: float = 0.001,
+        inertia_feedforward: bool = False,
+    ) -> None:
+        self.stiffness = _vec(stiffness, "stiffness")
+        self.damping = _vec(damping, "damping")
+        if np.any(self.stiffness < 0.0) or np.any(self.damping < 0.0):
+            raise ControlError("stiffness and damping must not be negative")
+        if not (math.isfinite(dt) and dt > 0.0):
+            raise ControlError(f"dt: {dt!r} is not a positive period [s]")
+        self.limits = limits
+        self.dt = float(dt)
+        self.inertia_feedforward = bool(inertia_feedforward)
+        self.max_delta = limits.dtau_max * self.dt
+        self._tau_prev = np.zeros(_DOFS)
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any], limits: JointLimits, dt: float = 0.001) -> "JointImpedanceController":
+        """From ``control.impedance``: stiffness, damping, inertia_feedforward."""
+        c = cfg["control"]["impedance"]
+        return cls(c["stiffness"], c["damping"], limits, dt, bool(c.get("inertia_feedforward", False)))
+
+    @property
+    def tau_prev(self) -> np.ndarray:
+        """The last commanded torque [Nm] (the reference of the next rate limit)."""
+        return self._tau_prev.copy()
+
+    def reset(self, tau_prev: np.ndarray | None = None) -> None:
+        """Forget the last command: the next one is rate-limited from ``tau_prev`` [Nm] (zero by default)."""
+        self._tau_prev = np.zeros(_DOFS) if tau_prev is None else _vec(tau_prev, "tau_prev")
+
+    def compute(
+        self,
+        q: np.ndarray,
+        dq: np.ndarray,
+        q_d: np.ndarray,
+        dq_d: np.ndarray,
+        ddq_d: np.ndarray,
+        coriolis: np.ndarray,
+        mass_matrix: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """The joint torque command [Nm] from the measured (q [rad], dq [rad/s]), the desired
+        (q_d, dq_d, ddq_d [rad/s^2]) and c(q, dq) [Nm] (KinematicsSolver.coriolis).
+
+        ``mass_matrix`` M(q) [kg m^2] is needed only with inertia_feedforward. ControlError on
+        NaN or malformed input; the previous command is then kept as the rate limit's reference.
+        """
+        q, dq = _vec(q, "q"), _vec(dq, "dq")
+        q_d, dq_d, ddq_d = _vec(q_d, "q_d"), _vec(dq_d, "dq_d"), _vec(ddq_d, "ddq_d")
+        tau = _vec(coriolis, "coriolis") + self.stiffness * (q_d - q) + self.damping * (dq_d - dq)
+        if self.inertia_feedforward:
+            if mass_matrix is None:
+                raise ControlError("inertia_feedforward needs mass_matrix M(q)")
+            M = np.asarray(mass_matrix, dtype=float)
+            if M.shape != (_DOFS, _DOFS) or not np.all(np.isfinite(M)):
+                raise ControlError(f"mass_matrix: expected a finite 7x7 matrix, got shape {M.shape}")
+            tau = tau + M @ ddq_d
+        tau = saturate(rate_limit(tau, self._tau_prev, self.max_delta), self.limits.tau_max)
+        self._tau_prev = tau
+        return tau.copy()
+
+
+class JointPositionController:
+    """The thesis' position controller: joint position commands for the robot's own position
+    interface (franka_ros' position_joint_interface), kept continuous within the limits.
+
+    The command follows the reference q_d like libfranka's rate limiter (franka::limitRate): the
+    velocity that would reach q_d in one sample, (q_d - q_c) / dt, is passed through jerk,
+    acceleration and velocity limits, the acceleration bound tapering off near the velocity limit
+    so the velocity never overshoots it. A feasible reference (a Ruckig trajectory inside the
+    scaled limits) therefore comes out unchanged. A reference that jumps is followed along a braking
+    curve, |v - dq_d| <= sqrt(2 a_brake |q_d - q_c|), which libfranka's limiter lacks: without it
+    the limiter runs into the target at full speed and rings around it.
+
+    Args:
+        limits: Table 4.1; commands are clipped into [q_min, q_max].
+        dt: control period [s].
+        limit_scale: fraction of dq_max, ddq_max and dddq_max the command may use.
+        brake_scale: a_brake as a fraction of the acceleration limit (below 1: the jerk limit needs
+            room to build the deceleration up).
+    """
+
+    def __init__(self, limits: JointLimits, dt: float = 0.001, limit_scale: float = 0.9, brake_scale: float = 0.5) -> None:
+        if not (math.isfinite(dt) and dt > 0.0):
+            raise ControlError(f"dt: {dt!r} is not a positive period [s]")
+        if not (0.0 < limit_scale <= 1.0 and 0.0 < brake_scale <= 1.0):
+            raise ControlError(f"limit_scale ({limit_scale}) and brake_scale ({brake_scale}) must be in (0, 1]")
+        self.limits = limits
+        self.dt = float(dt)
+        self.v_max = limits.dq_max * limit_scale
+        self.a_max = limits.ddq_max * limit_scale
+        self.j_max = limits.dddq_max * limit_scale
+        self.a_brake = self.a_max * brake_scale
+        self._q = np.zeros(_DOFS)
+        self._v = np.zeros(_DOFS)
+        self._a = np.zeros(_DOFS)
+        self._initialised = False
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any], limits: JointLimits, dt: float = 0.001) -> "JointPositionController":
+        """From ``control.position``: limit_scale, brake_scale."""
+        c = cfg["control"]["position"]
+        return cls(limits, dt, float(c["limit_scale"]), float(c["brake_scale"]))
+
+    @property
+    def command(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The last command: position [rad], velocity [rad/s], acceleration [rad/s^2]."""
+        return self._q.copy(), self._v.copy(), self._a.copy()
+
+    def reset(self, q: np.ndarray) -> None:
+        """Start from rest at the measured q [rad]."""
+        self._q = np.clip(_vec(q, "q"), self.limits.q_min, self.limits.q_max)
+        self._v = np.zeros(_DOFS)
+        self._a = np.zeros(_DOFS)
+        self._initialised = True
+
+    def compute(self, q_d: np.ndarray, dq_d: np.ndarray | None = None) -> np.ndarray:
+        """The next joint position command [rad] toward q_d [rad] (with its velocity dq_d [rad/s]
+        when known, for the braking curve; zero otherwise).
+
+        ControlError before :meth:`reset` or on NaN / malformed input (the last command is kept).
+        """
+        if not self._initialised:
+            raise ControlError("JointPositionController.compute before reset: the start position is unknown")
+        ref = np.clip(_vec(q_d, "q_d"), self.limits.q_min, self.limits.q_max)
+        v_ref = np.zeros(_DOFS) if dq_d is None else _vec(dq_d, "dq_d")
+        dt = self.dt
+        err = ref - self._q
+        brake = np.sqrt(2.0 * self.a_brake * np.abs(err))
+        v_cmd = v_ref + np.clip(err / dt - v_ref, -brake, brake)
+        # franka::limitRate on the velocity: jerk, then acceleration (tapered near the velocity limit).
+        jerk = np.clip(((v_cmd - self._v) / dt - self._a) / dt, -self.j_max, self.j_max)
+        acc = self._a + jerk * dt
+        acc_hi = np.minimum(self.j_max / self.a_max * (self.v_max - self._v), self.a_max)
+        acc_lo = np.maximum(self.j_max / self.a_max * (-self.v_max - self._v), -self.a_max)
+        acc = np.clip(acc, acc_lo, acc_hi)
+        v = self._v + acc * dt
+        q = np.clip(self._q + v * dt, self.limits.q_min, self.limits.q_max)
+        # Velocity and acceleration as the robot sees them: finite differences of the commands.
+        v = (q - self._q) / dt
+        self._a = (v - self._v) / dt
+        self._v = v
+        self._q = q
+        return q.copy()

@@ -1,0 +1,203 @@
+"""Filtering the motion-capture pose of the human-held profile (thesis 3.3; issue #4's tracking).
+
+The robot should follow what the person does on purpose (slow drift and repositioning, below about
+2 Hz, a few mm) and ignore physiological hand tremor (6-12 Hz, 50-200 um RMS) and the motion
+capture's jitter (about 0.05 mm). A second-order low-pass does that: x'' = w^2 (u - x) - 2 zeta w x',
+w = 2 pi f_n, on the three position coordinates and the four quaternion components (kept in one
+hemisphere and renormalised, which for the small rotations between frames is filtering on the
+tangent space). zeta = 1/sqrt(2) is a Butterworth filter, -3 dB at f_n, -40 dB/decade above;
+zeta = 1 is critically damped (no overshoot). It is discretised exactly for each sample's own
+interval (zero-order hold), so late or missing frames (occlusions) need no special case.
+
+A deadband (a "play" operator) then makes the target still while the person holds still: the
+output moves only once the filtered pose is more than the deadband away from it, and then by just
+the excess, so it never jumps and lags a moving profile by at most the deadband.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+import pinocchio as pin
+
+
+class TrackingError(ValueError):
+    """A tracked pose that cannot be used (NaN, not a unit quaternion, time going backwards)."""
+
+
+def validated_pose(
+    position: Sequence[float], quaternion: Sequence[float], order: str = "xyzw", tolerance: float = 1e-3
+) -> pin.SE3:
+    """A pose from a position [m] and a quaternion, or TrackingError saying what is wrong.
+
+    ``order`` is "xyzw" (ROS messages) or "wxyz" (the project's files, thesis 3.3). A quaternion
+    whose norm is more than ``tolerance`` from 1 is rejected, not renormalised: it is a corrupt
+    sample, not a rounding error.
+    """
+    p = np.asarray(position, dtype=float).reshape(-1)
+    qv = np.asarray(quaternion, dtype=float).reshape(-1)
+    if p.shape != (3,) or qv.shape != (4,):
+        raise TrackingError(f"expected a 3-vector and a quaternion of 4, got shapes {p.shape} and {qv.shape}")
+    if not np.all(np.isfinite(p)):
+        raise TrackingError(f"non-finite position {p}")
+    if not np.all(np.isfinite(qv)):
+        raise TrackingError(f"non-finite quaternion {qv}")
+    n = float(np.linalg.norm(qv))
+    if abs(n - 1.0) > tolerance:
+        raise TrackingError(f"quaternion {qv} ({order}) is not unit: norm {n:.6f}")
+    if order == "xyzw":
+        x, y, z, w = qv / n
+    elif order == "wxyz":
+        w, x, y, z = qv / n
+    else:
+        raise TrackingError(f"order: {order!r} is not 'xyzw' or 'wxyz'")
+    return pin.SE3(pin.Quaternion(w, x, y, z).toRotationMatrix(), p)
+
+
+def check_pose(pose: pin.SE3, name: str = "pose") -> pin.SE3:
+    """``pose`` if it is a finite SE3 with an orthonormal, right-handed rotation; else TrackingError."""
+    if not isinstance(pose, pin.SE3):
+        raise TrackingError(f"{name}: expected a pinocchio.SE3, got {type(pose).__name__}")
+    R, p = pose.rotation, pose.translation
+    if not (np.all(np.isfinite(R)) and np.all(np.isfinite(p))):
+        raise TrackingError(f"{name}: non-finite values")
+    if not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0.0:
+        raise TrackingError(f"{name}: the rotation is not orthonormal and right-handed")
+    return pose
+
+
+@dataclass(frozen=True)
+class FilterParams:
+    """The ``tracking`` section: natural frequency f_n [Hz], damping ratio zeta [-], deadbands [m], [deg]."""
+
+    cutoff_hz: float = 2.2
+    damping_ratio: float = 0.7071067811865476
+    deadband_position: float = 0.0003
+    deadband_angle_deg: float = 0.05
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any]) -> "FilterParams":
+        section = dict(cfg.get("tracking", {}))
+        unknown = set(section) - set(cls.__dataclass_fields__)
+        if unknown:
+            raise TrackingError(f"tracking: unknown keys {sorted(unknown)}")
+        return cls(**{k: float(v) for k, v in section.items()})
+
+
+class PoseFilter:
+    """Second-order low-pass plus deadband on a tracked pose; see the module docstring.
+
+    Args:
+        cutoff_hz: natural frequency f_n [Hz] (the -3 dB cut-off when damping_ratio = 1/sqrt(2)).
+        damping_ratio: zeta in (0, 1] [-].
+        deadband_position: [m]; deadband_angle: [rad]; 0 disables either.
+    """
+
+    def __init__(
+        self,
+        cutoff_hz: float = 2.2,
+        damping_ratio: float = 1.0 / math.sqrt(2.0),
+        deadband_position: float = 0.0,
+        deadband_angle: float = 0.0,
+    ) -> None:
+        if not (math.isfinite(cutoff_hz) and cutoff_hz > 0.0):
+            raise TrackingError(f"cutoff_hz: {cutoff_hz!r} is not a positive frequency [Hz]")
+        if not (math.isfinite(damping_ratio) and 0.0 < damping_ratio <= 1.0):
+            raise TrackingError(f"damping_ratio: {damping_ratio!r} is not in (0, 1]")
+        if not (deadband_position >= 0.0 and deadband_angle >= 0.0):
+            raise TrackingError("deadbands must not be negative")
+        self.omega = 2.0 * math.pi * cutoff_hz
+        self.zeta = float(damping_ratio)
+        self.deadband_position = float(deadband_position)
+        self.deadband_angle = float(deadband_angle)
+        self._x = np.zeros(7)  # filter state: position (3) and quaternion [w, x, y, z] (4)
+        self._v = np.zeros(7)
+        self._t: float | None = None
+        self._filtered: pin.SE3 | None = None
+        self._value: pin.SE3 | None = None
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any]) -> "PoseFilter":
+        p = FilterParams.from_config(cfg)
+        return cls(p.cutoff_hz, p.damping_ratio, p.deadband_position, math.radians(p.deadband_angle_deg))
+
+    @property
+    def value(self) -> pin.SE3 | None:
+        """The filtered target (after the deadband), None before the first sample."""
+        return None if self._value is None else self._value.copy()
+
+    @property
+    def filtered(self) -> pin.SE3 | None:
+        """The low-passed pose before the deadband, None before the first sample."""
+        return None if self._filtered is None else self._filtered.copy()
+
+    def reset(self, pose: pin.SE3, t: float) -> None:
+        """Restart at rest at ``pose``, time ``t`` [s]."""
+        check_pose(pose)
+        qv = pin.Quaternion(pose.rotation)
+        self._x = np.concatenate((pose.translation, [qv.w, qv.x, qv.y, qv.z]))
+        self._v = np.zeros(7)
+        self._t = float(t)
+        self._filtered = pose.copy()
+        self._value = pose.copy()
+
+    def _transition(self, dt: float) -> tuple[float, float, float, float]:
+        """exp(A dt) of A = [[0, 1], [-w^2, -2 zeta w]], as (a11, a12, a21, a22)."""
+        w, z = self.omega, self.zeta
+        s = z * w
+        e = math.exp(-s * dt)
+        if z >= 1.0 - 1e-9:
+            return e * (1.0 + s * dt), e * dt, -e * w * w * dt, e * (1.0 - s * dt)
+        wd = w * math.sqrt(1.0 - z * z)
+        c, sn = math.cos(wd * dt), math.sin(wd * dt)
+        return e * (c + s / wd * sn), e * sn / wd, -e * w * w / wd * sn, e * (c - s / wd * sn)
+
+    def update(self, pose: pin.SE3, t: float) -> pin.SE3:
+        """Filter one sample taken at time t [s]; the new target.
+
+        The first sample (or the first after :meth:`reset`) initialises the filter. A sample with the
+        same time as the last is ignored; TrackingError for an earlier time or an invalid pose.
+        """
+        check_pose(pose)
+        t = float(t)
+        if not math.isfinite(t):
+            raise TrackingError(f"t: {t!r} is not finite")
+        if self._t is None or self._value is None:
+            self.reset(pose, t)
+            return self.value  # type: ignore[return-value]
+        dt = t - self._t
+        if dt < 0.0:
+            raise TrackingError(f"sample time {t:.6f} s is before the previous one ({self._t:.6f} s)")
+        if dt == 0.0:
+            return self.value  # type: ignore[return-value]
+        self._t = t
+        qv = pin.Quaternion(pose.rotation)
+        u = np.concatenate((pose.translation, [qv.w, qv.x, qv.y, qv.z]))
+        if u[3:] @ self._x[3:] < 0.0:  # q and -q are the same rotation: stay in the filter's hemisphere
+            u[3:] = -u[3:]
+        a11, a12, a21, a22 = self._transition(dt)
+        e = self._x - u
+        self._x, self._v = u + a11 * e + a12 * self._v, a21 * e + a22 * self._v
+        qf = self._x[3:] / np.linalg.norm(self._x[3:])
+        R_f = pin.Quaternion(qf[0], qf[1], qf[2], qf[3]).toRotationMatrix()
+        p_f = self._x[:3].copy()
+        self._filtered = pin.SE3(R_f, p_f)
+        self._value = self._play(self._value, R_f, p_f)
+        return self._value.copy()
+
+    def _play(self, held: pin.SE3, R_f: np.ndarray, p_f: np.ndarray) -> pin.SE3:
+        """Drag the held pose toward the filtered one so that it stays within the deadbands."""
+        p = held.translation.copy()
+        d = p_f - p
+        n = float(np.linalg.norm(d))
+        if n > self.deadband_position:
+            p = p + d * (1.0 - self.deadband_position / n)
+        R = held.rotation.copy()
+        w = pin.log3(R.T @ R_f)
+        th = float(np.linalg.norm(w))
+        if th > self.deadband_angle:
+            R = R @ pin.exp3(w * (1.0 - self.deadband_angle / th))
+        return pin.SE3(R, p)
