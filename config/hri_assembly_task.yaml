@@ -73,6 +73,9 @@ tracking:
   damping_ratio: 0.7071067811865476   # [-] 1/sqrt(2): Butterworth; 1: critically damped
   deadband_position: 0.0003     # [m] a held-still profile gives a still target (filtered tremor is ~20 um)
   deadband_angle_deg: 0.05      # [deg]
+  hold_speed: 0.002             # [m/s] the target holds only once the filtered profile moves slower (filtered tremor: ~1 mm/s)
+  hold_angular_speed_deg: 1.0   # [deg/s]
+  catch_up_time: 0.1            # [s] a released target joins the filtered pose with this time constant (no jump)
 
 # Joint-space control (thesis 3.5).
 control:
@@ -84,3 +87,4 @@ control:
   position:
     limit_scale: 0.9            # [-] fraction of Table 4.1's dq/ddq/dddq limits the position command may use
     brake_scale: 0.5            # [-] braking deceleration toward a jumped reference, fraction of the acceleration limit
+    settle_time: 0.02           # [s] time constant of the final approach to a jumped reference (ours)

@@ -124,13 +124,16 @@ class JointPositionController:
     """The thesis' position controller: joint position commands for the robot's own position
     interface (franka_ros' position_joint_interface), kept continuous within the limits.
 
-    The command follows the reference q_d like libfranka's rate limiter (franka::limitRate): the
-    velocity that would reach q_d in one sample, (q_d - q_c) / dt, is passed through jerk,
-    acceleration and velocity limits, the acceleration bound tapering off near the velocity limit
-    so the velocity never overshoots it. A feasible reference (a Ruckig trajectory inside the
-    scaled limits) therefore comes out unchanged. A reference that jumps is followed along a braking
-    curve, |v - dq_d| <= sqrt(2 a_brake |q_d - q_c|), which libfranka's limiter lacks: without it
-    the limiter runs into the target at full speed and rings around it.
+    Each joint passes its reference q_d through unchanged whenever reaching it in one sample keeps
+    the command's finite-difference velocity, acceleration and jerk inside the limits: a feasible
+    reference (a Ruckig trajectory inside the scaled limits) comes out exactly. Where it does not (a
+    jump), the joint is steered back onto the reference by the idea of libfranka's rate limiter
+    (franka::limitRate): a desired velocity, here dq_d plus a correction toward q_d that follows a
+    braking curve, min(sqrt(2 a_brake |e|), |e| / tau) with e = q_d - (q_c + dq_d dt), is passed through jerk,
+    acceleration and velocity limits, the acceleration bound tapering off near the velocity limit.
+    The braking curve stops the joint at the reference instead of running into it at full speed and
+    ringing around it (libfranka's limiter alone); its linear end, |e| / tau, lets it settle without
+    chattering.
 
     Args:
         limits: Table 4.1; commands are clipped into [q_min, q_max].
@@ -138,19 +141,26 @@ class JointPositionController:
         limit_scale: fraction of dq_max, ddq_max and dddq_max the command may use.
         brake_scale: a_brake as a fraction of the acceleration limit (below 1: the jerk limit needs
             room to build the deceleration up).
+        settle_time: tau [s], the time constant of the final approach.
     """
 
-    def __init__(self, limits: JointLimits, dt: float = 0.001, limit_scale: float = 0.9, brake_scale: float = 0.5) -> None:
+    def __init__(
+        self, limits: JointLimits, dt: float = 0.001, limit_scale: float = 0.9, brake_scale: float = 0.5,
+        settle_time: float = 0.02,
+    ) -> None:
         if not (math.isfinite(dt) and dt > 0.0):
             raise ControlError(f"dt: {dt!r} is not a positive period [s]")
         if not (0.0 < limit_scale <= 1.0 and 0.0 < brake_scale <= 1.0):
             raise ControlError(f"limit_scale ({limit_scale}) and brake_scale ({brake_scale}) must be in (0, 1]")
+        if not (math.isfinite(settle_time) and settle_time >= 2.0 * dt):
+            raise ControlError(f"settle_time: {settle_time!r} must be at least two samples [s]")
         self.limits = limits
         self.dt = float(dt)
         self.v_max = limits.dq_max * limit_scale
         self.a_max = limits.ddq_max * limit_scale
         self.j_max = limits.dddq_max * limit_scale
         self.a_brake = self.a_max * brake_scale
+        self.settle_time = float(settle_time)
         self._q = np.zeros(_DOFS)
         self._v = np.zeros(_DOFS)
         self._a = np.zeros(_DOFS)
@@ -158,9 +168,9 @@ class JointPositionController:
 
     @classmethod
     def from_config(cls, cfg: Mapping[str, Any], limits: JointLimits, dt: float = 0.001) -> "JointPositionController":
-        """From ``control.position``: limit_scale, brake_scale."""
+        """From ``control.position``: limit_scale, brake_scale, settle_time."""
         c = cfg["control"]["position"]
-        return cls(limits, dt, float(c["limit_scale"]), float(c["brake_scale"]))
+        return cls(limits, dt, float(c["limit_scale"]), float(c["brake_scale"]), float(c["settle_time"]))
 
     @property
     def command(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -176,26 +186,30 @@ class JointPositionController:
 
     def compute(self, q_d: np.ndarray, dq_d: np.ndarray | None = None) -> np.ndarray:
         """The next joint position command [rad] toward q_d [rad] (with its velocity dq_d [rad/s]
-        when known, for the braking curve; zero otherwise).
+        when known, the feed-forward of the correction; zero otherwise).
 
         ControlError before :meth:`reset` or on NaN / malformed input (the last command is kept).
         """
         if not self._initialised:
             raise ControlError("JointPositionController.compute before reset: the start position is unknown")
         ref = np.clip(_vec(q_d, "q_d"), self.limits.q_min, self.limits.q_max)
-        v_ref = np.zeros(_DOFS) if dq_d is None else _vec(dq_d, "dq_d")
+        v_ref = np.zeros(_DOFS) if dq_d is None else np.clip(_vec(dq_d, "dq_d"), -self.v_max, self.v_max)
         dt = self.dt
-        err = ref - self._q
-        brake = np.sqrt(2.0 * self.a_brake * np.abs(err))
-        v_cmd = v_ref + np.clip(err / dt - v_ref, -brake, brake)
+        tol = 1.0 + 1e-9
+        v_p = (ref - self._q) / dt
+        a_p = (v_p - self._v) / dt
+        j_p = (a_p - self._a) / dt
+        feasible = (np.abs(v_p) <= self.v_max * tol) & (np.abs(a_p) <= self.a_max * tol) & (np.abs(j_p) <= self.j_max * tol)
+        err = ref - (self._q + v_ref * dt)  # what is left once the reference's own motion is taken
+        mag = np.abs(err)
+        v_cmd = v_ref + np.sign(err) * np.minimum(np.sqrt(2.0 * self.a_brake * mag), mag / self.settle_time)
         # franka::limitRate on the velocity: jerk, then acceleration (tapered near the velocity limit).
         jerk = np.clip(((v_cmd - self._v) / dt - self._a) / dt, -self.j_max, self.j_max)
         acc = self._a + jerk * dt
         acc_hi = np.minimum(self.j_max / self.a_max * (self.v_max - self._v), self.a_max)
         acc_lo = np.maximum(self.j_max / self.a_max * (-self.v_max - self._v), -self.a_max)
         acc = np.clip(acc, acc_lo, acc_hi)
-        v = self._v + acc * dt
-        q = np.clip(self._q + v * dt, self.limits.q_min, self.limits.q_max)
+        q = np.where(feasible, ref, np.clip(self._q + (self._v + acc * dt) * dt, self.limits.q_min, self.limits.q_max))
         # Velocity and acceleration as the robot sees them: finite differences of the commands.
         v = (q - self._q) / dt
         self._a = (v - self._v) / dt

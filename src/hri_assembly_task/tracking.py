@@ -9,9 +9,12 @@ tangent space). zeta = 1/sqrt(2) is a Butterworth filter, -3 dB at f_n, -40 dB/d
 zeta = 1 is critically damped (no overshoot). It is discretised exactly for each sample's own
 interval (zero-order hold), so late or missing frames (occlusions) need no special case.
 
-A deadband (a "play" operator) then makes the target still while the person holds still: the
-output moves only once the filtered pose is more than the deadband away from it, and then by just
-the excess, so it never jumps and lags a moving profile by at most the deadband.
+A deadband then makes the target still while the person holds still. The output holds its value
+until the filtered pose leaves the deadband around it; it then follows the filtered pose, the
+offset it had when it left decaying with the catch-up time constant (so it never jumps); once the
+filtered pose moves slower than the hold speeds and the offset is below half the deadband, it
+holds again. A simple play operator (drag the output by the excess only) would not do: it sits at
+the edge of the deadband and every new noise extreme nudges it.
 """
 
 from __future__ import annotations
@@ -71,12 +74,15 @@ def check_pose(pose: pin.SE3, name: str = "pose") -> pin.SE3:
 
 @dataclass(frozen=True)
 class FilterParams:
-    """The ``tracking`` section: natural frequency f_n [Hz], damping ratio zeta [-], deadbands [m], [deg]."""
+    """The ``tracking`` section; units in the names' docs of :class:`PoseFilter`."""
 
     cutoff_hz: float = 2.2
     damping_ratio: float = 0.7071067811865476
     deadband_position: float = 0.0003
     deadband_angle_deg: float = 0.05
+    hold_speed: float = 0.002
+    hold_angular_speed_deg: float = 1.0
+    catch_up_time: float = 0.1
 
     @classmethod
     def from_config(cls, cfg: Mapping[str, Any]) -> "FilterParams":
@@ -88,12 +94,14 @@ class FilterParams:
 
 
 class PoseFilter:
-    """Second-order low-pass plus deadband on a tracked pose; see the module docstring.
+    """Second-order low-pass plus a hold deadband on a tracked pose; see the module docstring.
 
     Args:
         cutoff_hz: natural frequency f_n [Hz] (the -3 dB cut-off when damping_ratio = 1/sqrt(2)).
         damping_ratio: zeta in (0, 1] [-].
-        deadband_position: [m]; deadband_angle: [rad]; 0 disables either.
+        deadband_position: [m]; deadband_angle: [rad]; both 0 disables the hold (pure low-pass).
+        hold_speed: [m/s], hold_angular_speed: [rad/s]: the filtered pose must move slower to hold.
+        catch_up_time: [s] time constant with which a released output joins the filtered pose.
     """
 
     def __init__(
@@ -102,31 +110,47 @@ class PoseFilter:
         damping_ratio: float = 1.0 / math.sqrt(2.0),
         deadband_position: float = 0.0,
         deadband_angle: float = 0.0,
+        hold_speed: float = 0.002,
+        hold_angular_speed: float = math.radians(1.0),
+        catch_up_time: float = 0.1,
     ) -> None:
         if not (math.isfinite(cutoff_hz) and cutoff_hz > 0.0):
             raise TrackingError(f"cutoff_hz: {cutoff_hz!r} is not a positive frequency [Hz]")
         if not (math.isfinite(damping_ratio) and 0.0 < damping_ratio <= 1.0):
             raise TrackingError(f"damping_ratio: {damping_ratio!r} is not in (0, 1]")
-        if not (deadband_position >= 0.0 and deadband_angle >= 0.0):
-            raise TrackingError("deadbands must not be negative")
+        for name, v in (("deadband_position", deadband_position), ("deadband_angle", deadband_angle),
+                        ("hold_speed", hold_speed), ("hold_angular_speed", hold_angular_speed)):
+            if not (math.isfinite(v) and v >= 0.0):
+                raise TrackingError(f"{name}: {v!r} must be finite and not negative")
+        if not (math.isfinite(catch_up_time) and catch_up_time > 0.0):
+            raise TrackingError(f"catch_up_time: {catch_up_time!r} is not a positive time [s]")
         self.omega = 2.0 * math.pi * cutoff_hz
         self.zeta = float(damping_ratio)
         self.deadband_position = float(deadband_position)
         self.deadband_angle = float(deadband_angle)
+        self.hold_speed = float(hold_speed)
+        self.hold_angular_speed = float(hold_angular_speed)
+        self.catch_up_time = float(catch_up_time)
         self._x = np.zeros(7)  # filter state: position (3) and quaternion [w, x, y, z] (4)
         self._v = np.zeros(7)
         self._t: float | None = None
         self._filtered: pin.SE3 | None = None
         self._value: pin.SE3 | None = None
+        self._holding = True
+        self._offset_p = np.zeros(3)
+        self._offset_r = np.zeros(3)
 
     @classmethod
     def from_config(cls, cfg: Mapping[str, Any]) -> "PoseFilter":
         p = FilterParams.from_config(cfg)
-        return cls(p.cutoff_hz, p.damping_ratio, p.deadband_position, math.radians(p.deadband_angle_deg))
+        return cls(
+            p.cutoff_hz, p.damping_ratio, p.deadband_position, math.radians(p.deadband_angle_deg),
+            p.hold_speed, math.radians(p.hold_angular_speed_deg), p.catch_up_time,
+        )
 
     @property
     def value(self) -> pin.SE3 | None:
-        """The filtered target (after the deadband), None before the first sample."""
+        """The target (after the deadband), None before the first sample."""
         return None if self._value is None else self._value.copy()
 
     @property
@@ -134,8 +158,13 @@ class PoseFilter:
         """The low-passed pose before the deadband, None before the first sample."""
         return None if self._filtered is None else self._filtered.copy()
 
+    @property
+    def holding(self) -> bool:
+        """True while the target is held still (the deadband's hold)."""
+        return self._holding
+
     def reset(self, pose: pin.SE3, t: float) -> None:
-        """Restart at rest at ``pose``, time ``t`` [s]."""
+        """Restart at rest at ``pose``, time ``t`` [s], holding it."""
         check_pose(pose)
         qv = pin.Quaternion(pose.rotation)
         self._x = np.concatenate((pose.translation, [qv.w, qv.x, qv.y, qv.z]))
@@ -143,6 +172,9 @@ class PoseFilter:
         self._t = float(t)
         self._filtered = pose.copy()
         self._value = pose.copy()
+        self._holding = True
+        self._offset_p = np.zeros(3)
+        self._offset_r = np.zeros(3)
 
     def _transition(self, dt: float) -> tuple[float, float, float, float]:
         """exp(A dt) of A = [[0, 1], [-w^2, -2 zeta w]], as (a11, a12, a21, a22)."""
@@ -167,12 +199,12 @@ class PoseFilter:
             raise TrackingError(f"t: {t!r} is not finite")
         if self._t is None or self._value is None:
             self.reset(pose, t)
-            return self.value  # type: ignore[return-value]
+            return self._value.copy()  # type: ignore[union-attr]
         dt = t - self._t
         if dt < 0.0:
             raise TrackingError(f"sample time {t:.6f} s is before the previous one ({self._t:.6f} s)")
         if dt == 0.0:
-            return self.value  # type: ignore[return-value]
+            return self._value.copy()
         self._t = t
         qv = pin.Quaternion(pose.rotation)
         u = np.concatenate((pose.translation, [qv.w, qv.x, qv.y, qv.z]))
@@ -181,23 +213,35 @@ class PoseFilter:
         a11, a12, a21, a22 = self._transition(dt)
         e = self._x - u
         self._x, self._v = u + a11 * e + a12 * self._v, a21 * e + a22 * self._v
-        qf = self._x[3:] / np.linalg.norm(self._x[3:])
+        n = float(np.linalg.norm(self._x[3:]))
+        qf = self._x[3:] / n
         R_f = pin.Quaternion(qf[0], qf[1], qf[2], qf[3]).toRotationMatrix()
         p_f = self._x[:3].copy()
         self._filtered = pin.SE3(R_f, p_f)
-        self._value = self._play(self._value, R_f, p_f)
+        # |omega| = 2 |q_dot| for a unit quaternion (the part of q_dot along q only changes the norm).
+        q_dot = self._v[3:] / n
+        speed = float(np.linalg.norm(self._v[:3]))
+        ang_speed = 2.0 * float(np.linalg.norm(q_dot - (q_dot @ qf) * qf))
+        self._value = self._deadband(R_f, p_f, dt, speed, ang_speed)
         return self._value.copy()
 
-    def _play(self, held: pin.SE3, R_f: np.ndarray, p_f: np.ndarray) -> pin.SE3:
-        """Drag the held pose toward the filtered one so that it stays within the deadbands."""
-        p = held.translation.copy()
-        d = p_f - p
-        n = float(np.linalg.norm(d))
-        if n > self.deadband_position:
-            p = p + d * (1.0 - self.deadband_position / n)
-        R = held.rotation.copy()
-        w = pin.log3(R.T @ R_f)
-        th = float(np.linalg.norm(w))
-        if th > self.deadband_angle:
-            R = R @ pin.exp3(w * (1.0 - self.deadband_angle / th))
-        return pin.SE3(R, p)
+    def _deadband(self, R_f: np.ndarray, p_f: np.ndarray, dt: float, speed: float, ang_speed: float) -> pin.SE3:
+        """Hold the output, or release it and let it join the filtered pose (see the module docstring)."""
+        held = self._value
+        assert held is not None
+        if self._holding:
+            d_p = held.translation - p_f
+            d_r = pin.log3(R_f.T @ held.rotation)
+            if np.linalg.norm(d_p) <= self.deadband_position and np.linalg.norm(d_r) <= self.deadband_angle:
+                return held
+            self._holding = False
+            self._offset_p, self._offset_r = d_p, d_r
+        decay = math.exp(-dt / self.catch_up_time)
+        self._offset_p = self._offset_p * decay
+        self._offset_r = self._offset_r * decay
+        out = pin.SE3(R_f @ pin.exp3(self._offset_r), p_f + self._offset_p)
+        caught_up = (np.linalg.norm(self._offset_p) <= 0.5 * self.deadband_position
+                     and np.linalg.norm(self._offset_r) <= 0.5 * self.deadband_angle)
+        if caught_up and speed <= self.hold_speed and ang_speed <= self.hold_angular_speed:
+            self._holding = True
+        return out

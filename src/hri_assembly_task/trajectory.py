@@ -142,11 +142,16 @@ class JointTrajectory:
             raise TrajectoryError(f"{name}: non-finite joint values {arr}")
         return arr
 
-    def reset(self, q: np.ndarray) -> None:
-        """Stand still at q [rad]: desired state (q, 0, 0), no active segment."""
+    def reset(self, q: np.ndarray, dq: np.ndarray | None = None, ddq: np.ndarray | None = None) -> None:
+        """Stand still at q [rad]: desired state (q, 0, 0), no active segment.
+
+        With dq [rad/s] (and ddq [rad/s^2]) the desired state is a moving one, to plan from a
+        measured state as the thesis' Algorithm 8 does; the next plan then starts from it (holding
+        still at a moving state is not possible, so plan at once).
+        """
         self._q_d = _readonly(self._check_q(q, "q"))
-        self._dq_d = self._zero
-        self._ddq_d = self._zero
+        self._dq_d = self._zero if dq is None else _readonly(self._check_q(dq, "dq"))
+        self._ddq_d = self._zero if ddq is None else _readonly(self._check_q(ddq, "ddq"))
         self._target = self._q_d
         self._active = None
         self._k = 0

@@ -20,3 +20,19 @@ def solver(config):
 @pytest.fixture(scope="session")
 def ready_pose(config):
     return np.array(config["robot"]["ready_pose"])
+
+
+# Reflected rotor inertia of every Panda joint in MuJoCo Menagerie's model (armature 0.1 kg m^2).
+# Without it joint 7 (0.006 kg m^2 of link and gripper) under Franka's D = 10 Nms/rad sampled at
+# 1 ms sits at the edge of sampled-data stability (D dt / I = 1.7 > 1) and a simulated plant rings.
+PLANT_ARMATURE = 0.1
+
+
+@pytest.fixture(scope="session")
+def plant(solver):
+    """(model, data) of a gravity-free forward-dynamics plant for closed-loop tests (pin.aba):
+    the torque interface of the Panda, which compensates gravity itself (thesis 3.5)."""
+    model = solver.model.copy()
+    model.gravity.linear[:] = 0.0
+    model.armature = np.full(model.nv, PLANT_ARMATURE)
+    return model, model.createData()

@@ -1,0 +1,258 @@
+"""JointTrajectory (Ruckig) and tool_speed_scale: limits, continuity at retargets, position limits,
+and the tool-speed cap checked on the resulting trajectory's Cartesian speed."""
+
+import numpy as np
+import pytest
+
+from hri_assembly_task.config import JointLimits
+from hri_assembly_task.trajectory import JointTrajectory, TrajectoryError, tool_speed_scale
+
+VS, AS, JS = 0.5, 0.3, 0.05
+DT = 0.001
+
+
+@pytest.fixture(scope="module")
+def limits(config):
+    return JointLimits.from_config(config)
+
+
+@pytest.fixture
+def traj(limits, ready_pose):
+    tr = JointTrajectory(limits, DT, VS, AS, JS)
+    tr.reset(ready_pose)
+    return tr
+
+
+def run(tr, n=None):
+    """Step until done (or n steps); the desired states as arrays (k x 7), starting with the current one."""
+    qs, vs, as_ = [tr.q_d], [tr.dq_d], [tr.ddq_d]
+    k = 0
+    while (n is None and not tr.done) or (n is not None and k < n):
+        q, v, a = tr.step()
+        qs.append(q)
+        vs.append(v)
+        as_.append(a)
+        k += 1
+        assert k < 200000, "segment never ended"
+    return np.array(qs), np.array(vs), np.array(as_)
+
+
+def assert_within_limits(limits, q, v, a, tol=1e-9):
+    """Every sample inside the position limits and the scaled velocity / acceleration limits; the
+    finite-difference jerk inside the scaled jerk limit (plus rounding of the 1 ms sampling)."""
+    assert np.all(q >= limits.q_min - tol) and np.all(q <= limits.q_max + tol)
+    assert np.all(np.abs(v) <= VS * limits.dq_max + tol)
+    assert np.all(np.abs(a) <= AS * limits.ddq_max + tol)
+    jerk = np.diff(a, axis=0) / DT
+    assert np.all(np.abs(jerk) <= JS * limits.dddq_max * (1 + 1e-6) + 1e-6)
+
+
+class TestSegments:
+    def test_reaches_target_at_rest(self, traj, limits, ready_pose):
+        """An offline segment ends exactly at the target, at rest, with done set; limits hold throughout."""
+        target = ready_pose + np.array([0.5, -0.3, 0.2, 0.4, -0.6, 0.3, 1.0])
+        d = traj.plan(target)
+        assert d > 0 and traj.duration == d and not traj.done
+        q, v, a = run(traj)
+        np.testing.assert_array_equal(q[-1], target)
+        np.testing.assert_array_equal(v[-1], np.zeros(7))
+        assert traj.done
+        assert len(q) - 1 == pytest.approx(d / DT, abs=1)  # duration is a whole number of samples
+        assert_within_limits(limits, q, v, a)
+
+    def test_time_optimal_velocity_reached(self, traj, limits, ready_pose):
+        """A long J1 move reaches the scaled velocity limit (0.5 * 2.175 rad/s) and no more."""
+        traj.plan(ready_pose + np.array([2.0, 0, 0, 0, 0, 0, 0]))
+        _, v, _ = run(traj)
+        assert np.max(np.abs(v[:, 0])) == pytest.approx(VS * limits.dq_max[0], rel=1e-6)
+
+    def test_per_segment_velocity_scale(self, traj, limits, ready_pose):
+        """velocity_scale=0.1 for one segment caps J1 at 0.2175 rad/s."""
+        traj.plan(ready_pose + np.array([1.0, 0, 0, 0, 0, 0, 0]), velocity_scale=0.1)
+        _, v, _ = run(traj)
+        assert np.max(np.abs(v[:, 0])) == pytest.approx(0.1 * limits.dq_max[0], rel=1e-6)
+
+    def test_phase_synchronised_straight_line(self, traj, ready_pose):
+        """From rest, all joints start and stop together on the straight joint-space line."""
+        dq = np.array([0.5, -0.3, 0.2, 0.4, -0.6, 0.3, 1.0])
+        traj.plan(ready_pose + dq)
+        q, _, _ = run(traj)
+        s = (q - ready_pose) @ dq / (dq @ dq)
+        np.testing.assert_allclose(q - ready_pose, np.outer(s, dq), atol=1e-9)
+
+    def test_min_duration(self, traj, ready_pose):
+        """min_duration stretches a short segment to 3.0 s (the thesis' PRE-GRASP, Listing A.2)."""
+        assert traj.plan(ready_pose + 0.05, min_duration=3.0) == pytest.approx(3.0, abs=DT)
+
+    def test_hold_after_end(self, traj, ready_pose):
+        """After the end, step holds the target at rest."""
+        traj.plan(ready_pose + 0.01)
+        run(traj)
+        q, v, a = traj.step()
+        np.testing.assert_array_equal(q, ready_pose + 0.01)
+        assert not v.any() and not a.any()
+
+    def test_outputs_read_only(self, traj, ready_pose):
+        """The returned arrays cannot be modified (the trajectory's state is not the caller's)."""
+        traj.plan(ready_pose + 0.1)
+        q, _, _ = traj.step()
+        with pytest.raises(ValueError):
+            q[0] = 0.0
+
+    def test_path(self, traj, ready_pose):
+        """path() runs from the current desired position to the target."""
+        target = ready_pose + 0.2
+        traj.plan(target)
+        run(traj, 100)
+        p = traj.path(10)
+        assert p.shape == (10, 7)
+        np.testing.assert_allclose(p[0], traj.q_d, atol=1e-12)
+        np.testing.assert_allclose(p[-1], target, atol=1e-12)
+
+
+class TestErrors:
+    def test_target_outside_limits(self, traj, limits, ready_pose):
+        """A target outside Table 4.1 (J4 = 0) is refused with the joint named; the active segment is kept."""
+        traj.plan(ready_pose + 0.3)
+        run(traj, 50)
+        bad = ready_pose.copy()
+        bad[3] = 0.0
+        with pytest.raises(TrajectoryError, match="J4"):
+            traj.plan(bad)
+        np.testing.assert_array_equal(traj.target, ready_pose + 0.3)
+        q, _, _ = run(traj)
+        np.testing.assert_array_equal(q[-1], ready_pose + 0.3)
+
+    def test_overshoot_refused(self, traj, limits, ready_pose):
+        """Starting at J1 = q_max - 0.05 moving toward the limit at 1 rad/s: braking at the scaled
+        acceleration takes about 0.11 rad, so a target at the limit would overshoot it: the segment is
+        refused with the joint named, and the previous state kept."""
+        start = ready_pose.copy()
+        start[0] = limits.q_max[0] - 0.05
+        v0 = np.zeros(7)
+        v0[0] = 1.0
+        traj.reset(start, v0)
+        target = start.copy()
+        target[0] = limits.q_max[0] - 0.001
+        with pytest.raises(TrajectoryError, match="J1's position limits"):
+            traj.plan(target)
+        np.testing.assert_array_equal(traj.q_d, start)
+        np.testing.assert_array_equal(traj.dq_d, v0)
+
+    def test_plan_from_moving_state(self, traj, limits, ready_pose):
+        """From a moving state (reset with dq) the segment starts with that velocity, continuously."""
+        v0 = np.full(7, 0.3)
+        traj.reset(ready_pose, v0)
+        traj.plan(ready_pose)
+        q, v, a = run(traj)
+        assert np.all(np.abs(v[1] - v0) <= AS * limits.ddq_max * DT + 1e-9)
+        np.testing.assert_array_equal(q[-1], ready_pose)
+
+    @pytest.mark.parametrize("bad", [np.full(7, np.nan), np.zeros(6)])
+    def test_bad_target(self, traj, bad):
+        """NaN or a wrong length: TrajectoryError."""
+        with pytest.raises(TrajectoryError):
+            traj.plan(bad)
+
+    def test_plan_before_reset(self, limits, ready_pose):
+        """Planning without a known start state is refused."""
+        with pytest.raises(TrajectoryError, match="reset"):
+            JointTrajectory(limits).plan(ready_pose)
+
+    @pytest.mark.parametrize("scale", [0.0, 1.5, np.nan])
+    def test_bad_scale(self, limits, scale):
+        """Scales must be in (0, 1]."""
+        with pytest.raises(TrajectoryError):
+            JointTrajectory(limits, velocity_scale=scale)
+
+
+class TestRetarget:
+    def test_continuous_at_retarget(self, traj, limits, ready_pose):
+        """Retargeting mid-motion to the opposite direction: no jump in position, velocity or
+        acceleration beyond what one sample at the jerk limit allows, and limits respected."""
+        traj.plan(ready_pose + 0.6)
+        q1, v1, a1 = run(traj, 400)
+        traj.retarget(ready_pose - 0.4)
+        q2, v2, a2 = run(traj)
+        q, v, a = np.vstack((q1, q2[1:])), np.vstack((v1, v2[1:])), np.vstack((a1, a2[1:]))
+        assert_within_limits(limits, q, v, a)
+        k = len(q1) - 1
+        assert np.all(np.abs(v[k + 1] - v[k]) <= AS * limits.ddq_max * DT + 1e-9)
+        assert np.all(np.abs(a[k + 1] - a[k]) <= JS * limits.dddq_max * DT * (1 + 1e-6))
+        np.testing.assert_array_equal(q[-1], ready_pose - 0.4)
+
+    def test_every_mocap_frame(self, traj, limits, ready_pose):
+        """A target moving on a 0.5 Hz circle of 0.05 rad per joint, retargeted every 4 ms (250 Hz
+        motion capture) for 3 s: all limits hold, no velocity jump, and the desired state ends
+        within 0.02 rad of the moving target."""
+        t_all = []
+        amp = 0.05
+        phases = np.linspace(0, np.pi, 7)
+        q, v, a = [traj.q_d], [traj.dq_d], [traj.ddq_d]
+        for k in range(3000):
+            t = k * DT
+            if k % 4 == 0:
+                traj.retarget(ready_pose + amp * np.sin(2 * np.pi * 0.5 * t + phases))
+                t_all.append(t)
+            qq, vv, aa = traj.step()
+            q.append(qq)
+            v.append(vv)
+            a.append(aa)
+        q, v, a = np.array(q), np.array(v), np.array(a)
+        assert_within_limits(limits, q, v, a)
+        assert np.max(np.abs(np.diff(v, axis=0))) <= AS * np.max(limits.ddq_max) * DT + 1e-9
+        assert np.max(np.abs(q[-1] - traj.target)) < 0.02
+
+    def test_same_target_keeps_motion(self, traj, ready_pose):
+        """Retargeting to the same target mid-segment changes nothing (same remaining trajectory)."""
+        traj.plan(ready_pose + 0.3)
+        run(traj, 200)
+        ref = JointTrajectory(traj.limits, DT, VS, AS, JS)
+        ref.reset(ready_pose)
+        ref.plan(ready_pose + 0.3)
+        q_ref, _, _ = run(ref)
+        traj.retarget(ready_pose + 0.3)
+        q, _, _ = run(traj)
+        np.testing.assert_allclose(q[-1], q_ref[-1], atol=1e-12)
+        assert abs((200 + len(q) - 1) - (len(q_ref) - 1)) <= 2
+
+
+class TestToolSpeed:
+    @staticmethod
+    def ee_speed(solver, q):
+        p = np.array([solver.forward_kinematics(qq).translation for qq in q])
+        return np.linalg.norm(np.diff(p, axis=0), axis=1) / DT
+
+    @pytest.mark.parametrize(
+        "dq",
+        [[0.8, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.5, -0.3, 0.2, 0.4, -0.6, 0.3, 1.0], [0.0, 0.4, 0.0, -0.6, 0.0, 0.5, 0.0],
+         [-0.3, 0.2, 0.5, 0.2, 0.9, -0.4, -1.2]],
+    )
+    def test_cap_holds_on_the_trajectory(self, solver, limits, ready_pose, dq):
+        """With the scale from tool_speed_scale (v_max = 0.25 m/s), panda_ee's speed sampled every
+        1 ms along the resulting trajectory stays <= 0.25 m/s, and reaches at least 60 % of it
+        (conservative but not useless)."""
+        target = ready_pose + np.array(dq)
+        s = tool_speed_scale(solver, ready_pose, target, 0.25, limits.dq_max)
+        assert 0.0 < s < VS
+        tr = JointTrajectory(limits, DT, VS, AS, JS)
+        tr.reset(ready_pose)
+        tr.plan(target, velocity_scale=s)
+        q, _, _ = run(tr)
+        speed = self.ee_speed(solver, q[::1])
+        assert speed.max() <= 0.25
+        assert speed.max() >= 0.6 * 0.25
+
+    def test_no_motion(self, solver, limits, ready_pose):
+        """No displacement: scale 1."""
+        assert tool_speed_scale(solver, ready_pose, ready_pose, 0.25, limits.dq_max) == 1.0
+
+    def test_slow_wrist_move_unscaled(self, solver, limits, ready_pose):
+        """Turning J7 alone hardly moves the fingertip (it lies on J7's axis): no slowing (scale 1)."""
+        target = ready_pose + np.array([0, 0, 0, 0, 0, 0, 0.5])
+        assert tool_speed_scale(solver, ready_pose, target, 0.25, limits.dq_max) == 1.0
+
+    def test_bad_speed(self, solver, limits, ready_pose):
+        """A non-positive speed cap is refused."""
+        with pytest.raises(TrajectoryError):
+            tool_speed_scale(solver, ready_pose, ready_pose + 0.1, 0.0, limits.dq_max)
