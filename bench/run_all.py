@@ -12,9 +12,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import bench_core  # noqa: E402
 import bench_kinematics  # noqa: E402
 
-BENCHES = [bench_kinematics]
+BENCHES = [bench_kinematics, bench_core]
 
 
 def machine() -> str:

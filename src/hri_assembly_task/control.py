@@ -32,12 +32,13 @@ def _vec(value: Any, name: str) -> np.ndarray:
 
 def rate_limit(tau: np.ndarray, tau_prev: np.ndarray, max_delta: np.ndarray) -> np.ndarray:
     """Torque-rate limiting, Eq. 3.5: tau_prev + clip(tau - tau_prev, -max_delta, max_delta) [Nm]."""
-    return tau_prev + np.clip(tau - tau_prev, -max_delta, max_delta)
+    # minimum / maximum: the same clip, several times faster than np.clip on 7 values.
+    return tau_prev + np.minimum(np.maximum(tau - tau_prev, -max_delta), max_delta)
 
 
 def saturate(tau: np.ndarray, tau_max: np.ndarray) -> np.ndarray:
     """Clip each torque to [-tau_max, tau_max] [Nm] (Table 4.1)."""
-    return np.clip(tau, -tau_max, tau_max)
+    return np.minimum(np.maximum(tau, -tau_max), tau_max)
 
 
 class JointImpedanceController:
@@ -105,9 +106,12 @@ class JointImpedanceController:
         ``mass_matrix`` M(q) [kg m^2] is needed only with inertia_feedforward. ControlError on
         NaN or malformed input; the previous command is then kept as the rate limit's reference.
         """
-        q, dq = _vec(q, "q"), _vec(dq, "dq")
-        q_d, dq_d, ddq_d = _vec(q_d, "q_d"), _vec(dq_d, "dq_d"), _vec(ddq_d, "ddq_d")
-        tau = _vec(coriolis, "coriolis") + self.stiffness * (q_d - q) + self.damping * (dq_d - dq)
+        args = (q, dq, q_d, dq_d, ddq_d, coriolis)
+        try:
+            q, dq, q_d, dq_d, ddq_d, c = (np.asarray(a, dtype=float).reshape(_DOFS) for a in args)
+        except ValueError:
+            self._raise_bad(args)
+        tau = c + self.stiffness * (q_d - q) + self.damping * (dq_d - dq)
         if self.inertia_feedforward:
             if mass_matrix is None:
                 raise ControlError("inertia_feedforward needs mass_matrix M(q)")
@@ -115,9 +119,20 @@ class JointImpedanceController:
             if M.shape != (_DOFS, _DOFS) or not np.all(np.isfinite(M)):
                 raise ControlError(f"mass_matrix: expected a finite 7x7 matrix, got shape {M.shape}")
             tau = tau + M @ ddq_d
+        # A NaN or infinity in q, dq, q_d, dq_d or c reaches tau (the gains are finite), so one check
+        # covers them; ddq_d is checked too even when unused: a NaN there means a corrupt trajectory.
+        # The slow path then names the culprit.
+        if not (np.isfinite(tau).all() and np.isfinite(ddq_d).all()):
+            self._raise_bad(args)
         tau = saturate(rate_limit(tau, self._tau_prev, self.max_delta), self.limits.tau_max)
         self._tau_prev = tau
         return tau.copy()
+
+    @staticmethod
+    def _raise_bad(args: tuple[Any, ...]) -> None:
+        for name, a in zip(("q", "dq", "q_d", "dq_d", "ddq_d", "coriolis"), args):
+            _vec(a, name)
+        raise ControlError("non-finite torque from finite inputs")
 
 
 class JointPositionController:
