@@ -81,8 +81,11 @@ class TestSegments:
         np.testing.assert_allclose(q - ready_pose, np.outer(s, dq), atol=1e-9)
 
     def test_min_duration(self, traj, ready_pose):
-        """min_duration stretches a short segment to 3.0 s (the thesis' PRE-GRASP, Listing A.2)."""
+        """min_duration stretches a short segment to 3.0 s (the thesis' PRE-GRASP, Listing A.2); the
+        next segment without it is time-optimal again (well under 1 s for 0.05 rad)."""
         assert traj.plan(ready_pose + 0.05, min_duration=3.0) == pytest.approx(3.0, abs=DT)
+        run(traj)
+        assert traj.plan(ready_pose) < 1.0
 
     def test_hold_after_end(self, traj, ready_pose):
         """After the end, step holds the target at rest."""
