@@ -41,6 +41,54 @@ kinematics:
     restart_seed: 0                 # RNG seed of those postures, so IK is deterministic
     limit_margin: 0.0               # keep this far inside the position limits [rad]
 
+# Grasp coordinate along the robot-held profile, thesis 3.2 (Eq. 3.1-3.3) and Algorithm 2.
+grasp:
+  c_s: 0.07                     # [m] margin at the sensor (marker-base) end, Eq. 3.1a
+  c_a: 0.08                     # [m] margin at the assembly end, Eq. 3.1b
+  delta: 0.02                   # [m] preferred grasp this far inside the margin, Eq. 3.2
+  qp_eps: 1.0e-12               # [-] PIQP's absolute / relative tolerance (its default 1e-8 leaves x ~1e-7 m off)
+
+# Target poses of the task's states, thesis 5.2.
+subtasks:
+  approach_offset: 0.20         # [m] APPROACH pose above the grasp point along z_world (Algorithm 1)
+  pre_grasp_depth: 0.20         # [m] PRE-GRASP: down along z_world (Algorithm 4)
+  lift_height: 0.15             # [m] LIFT: up along z_world (Algorithm 5)
+  retreat_distance: 0.10        # [m] after ASSEMBLY, back along -z_ee once the gripper opened (issue #4; not in the thesis)
+  max_profile_tilt_deg: 20.0    # [deg] the robot's profile must lie on the table, z_r within this of vertical (ours)
+
+# Ruckig segments (thesis 4.4.2, 5.1.4): fractions of Table 4.1's limits, for every segment.
+# The thesis stretched its segments to 3-7 s (Listings A.1-A.6) and took 32.5 s for the whole
+# L-shape task (Table 6.1); time-optimal segments at these fractions finish it in well under 25 s.
+trajectory:
+  velocity_scale: 0.5           # [-] of dq_max
+  acceleration_scale: 0.3       # [-] of ddq_max
+  jerk_scale: 0.05              # [-] of dddq_max (375-500 rad/s^3: smooth enough for the impedance loop to follow)
+  tool_speed_near_person: 0.25  # [m/s] panda_ee speed cap in ALIGNMENT / ASSEMBLY: ISO 10218-1 reduced speed
+
+# Filter on the tracked human-held profile (tracking.PoseFilter). Tremor 6-12 Hz, 50-200 um RMS;
+# OptiTrack jitter ~0.05 mm (docs: reference.md). A Butterworth (zeta = 1/sqrt(2)) at 2.2 Hz
+# attenuates 8 Hz by 22 dB and delays slow motion by sqrt(2)/(2 pi f_n) = 0.10 s.
+tracking:
+  cutoff_hz: 2.2                # [Hz] natural frequency f_n (the -3 dB cut-off for the Butterworth)
+  damping_ratio: 0.7071067811865476   # [-] 1/sqrt(2): Butterworth; 1: critically damped
+  deadband_position: 0.0003     # [m] a held-still profile gives a still target (filtered tremor is ~20 um)
+  deadband_angle_deg: 0.05      # [deg]
+  hold_speed: 0.002             # [m/s] the target holds only once the filtered profile moves slower (filtered tremor: ~1 mm/s)
+  hold_angular_speed_deg: 1.0   # [deg/s]
+  catch_up_time: 0.1            # [s] a released target joins the filtered pose with this time constant (no jump)
+
+# Joint-space control (thesis 3.5).
+control:
+  impedance:
+    # Franka's joint_impedance_example_controller gains (franka_ros), thesis Eq. 3.4.
+    stiffness: [600.0, 600.0, 600.0, 600.0, 250.0, 150.0, 50.0]    # [Nm/rad]
+    damping: [50.0, 50.0, 50.0, 20.0, 20.0, 20.0, 10.0]            # [Nm s/rad]
+    inertia_feedforward: false  # add M(q) ddq_d (beyond the thesis)
+  position:
+    limit_scale: 0.9            # [-] fraction of Table 4.1's dq/ddq/dddq limits the position command may use
+    brake_scale: 0.5            # [-] braking deceleration toward a jumped reference, fraction of the acceleration limit
+    settle_time: 0.02           # [s] time constant of the final approach to a jumped reference (ours)
+
 # The two aluminium "Profile 5 20x20" extrusions (thesis 5.1.1) [m].
 profiles:
   robot: {length: 0.33, width: 0.02, height: 0.02}
@@ -52,11 +100,13 @@ controller:
   planning_delay_ticks: 2         # a planning job's result takes effect this many samples after it was asked [-]
   mocap_max_age: 0.5              # a motion-capture pose older than this is not used to start a motion [s]
   gripper_timeout: 6.0            # longest wait for gripper_node's feedback [s]
-  retreat_distance: 0.10          # after release, back out along the approach axis [m]
   alignment:                      # ALIGNMENT -> ASSEMBLY once the end-effector is this close to the alignment pose
     position_tolerance: 0.002     # [m]
     rotation_tolerance: 0.0175    # [rad] (1 deg)
     contact_force: 5.0            # ... or once contact with the person's profile pushes this hard [N]
+  grasp_check:                    # the held profile as motion capture sees it must be this close to the planned grasp
+    max_offset: 0.02              # [m]
+    max_angle_deg: 10.0           # [deg]
   retarget_deadband:              # a filtered target that moved less than this is not replanned
     position: 1.0e-4              # [m]
     rotation: 5.0e-4              # [rad]

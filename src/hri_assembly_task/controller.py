@@ -120,14 +120,9 @@ class Controller:
         self.robot_geom = ProfileGeometry(prof["robot"]["length"], prof["robot"]["width"], prof["robot"]["height"])
         self.human_geom = ProfileGeometry(prof["human"]["length"], prof["human"]["width"], prof["human"]["height"])
         self.executor = SubtaskExecutor(self.kin, config, self.robot_geom, self.human_geom)
-        t = config["trajectory"]
-        self.traj = JointTrajectory(
-            self.limits, self.dt, velocity_scale=t["velocity_scale"],
-            acceleration_scale=t["acceleration_scale"], jerk_scale=t["jerk_scale"],
-        )
-        self.tool_speed_near_person = float(t["tool_speed_near_person"])
-        self.impedance = JointImpedanceController.from_config(config, self.limits)
-        self.inertia_feedforward = bool(config["control"].get("inertia_feedforward", False))
+        self.traj = JointTrajectory.from_config(config, self.limits, self.dt)
+        self.tool_speed_near_person = float(config["trajectory"]["tool_speed_near_person"])
+        self.impedance = JointImpedanceController.from_config(config, self.limits, self.dt)
         self.human_filter = PoseFilter.from_config(config)
         self.planner = planner or InlinePlanner()
         self.deterministic = deterministic
@@ -137,9 +132,10 @@ class Controller:
         self.align_pos_tol = float(c["alignment"]["position_tolerance"])
         self.align_rot_tol = float(c["alignment"]["rotation_tolerance"])
         self.contact_force = float(c["alignment"]["contact_force"])
+        self.grasp_max_offset = float(c["grasp_check"]["max_offset"])
+        self.grasp_max_angle = float(np.radians(c["grasp_check"]["max_angle_deg"]))
         self.retarget_pos = float(c["retarget_deadband"]["position"])
         self.retarget_rot = float(c["retarget_deadband"]["rotation"])
-        self.retreat_distance = float(c["retreat_distance"])
 
         self.state = State.IDLE
         self.previous_state = State.IDLE
@@ -148,6 +144,7 @@ class Controller:
         self.sample: RobotSample | None = None
         self.grasp: GraspInfo | None = None
         self.approach: str | None = None
+        self.ee_T_profile: pin.SE3 | None = None
         self.target_pose: pin.SE3 | None = None
         self.alert = "Select the task and press Start."
         self.alert_level = ALERT_INFO
@@ -215,7 +212,7 @@ class Controller:
         self._step_state()
         q_d, dq_d, ddq_d = self.traj.step()
         coriolis = self.kin.coriolis(sample.q, sample.dq)
-        M = self.kin.mass_matrix(sample.q) if self.inertia_feedforward else None
+        M = self.kin.mass_matrix(sample.q) if self.impedance.inertia_feedforward else None
         tau = self.impedance.compute(sample.q, sample.dq, q_d, dq_d, ddq_d, coriolis, M)
         return ControlOutput(tau, q_d.copy(), dq_d.copy(), ddq_d.copy(), self.kin.forward_kinematics(q_d))
 
@@ -307,7 +304,7 @@ class Controller:
         except TaskSpecError as e:
             self._set_alert(f"Start refused: {e}", ALERT_ERROR)
             return
-        self.grasp, self.approach, self.target_pose = None, None, None
+        self.grasp, self.approach, self.target_pose, self.ee_T_profile = None, None, None, None
         self._enter(State.APPROACH)
 
     # ================================================================== jobs
@@ -382,16 +379,18 @@ class Controller:
         at the reduced tool speed when ``near_person``."""
         seed = self.traj.q_d.copy()
 
-        def job() -> tuple[pin.SE3, np.ndarray | None]:
+        def job() -> tuple[pin.SE3, np.ndarray | None, float | None]:
             pose = pose_fn()
-            return pose, self.executor.solve(pose, seed, posture=posture)
+            q = self.executor.solve(pose, seed, posture=posture)
+            scale = self._tool_scale(seed, q) if near_person and q is not None else None
+            return pose, q, scale
 
-        def done(result: tuple[pin.SE3, np.ndarray | None]) -> None:
-            pose, q = result
+        def done(result: tuple[pin.SE3, np.ndarray | None, float | None]) -> None:
+            pose, q, scale = result
             if q is None:
                 self._error(f"no inverse kinematics solution for the {what} pose")
                 return
-            self._start_segment(what, pose, q, self._tool_scale(q) if near_person else None)
+            self._start_segment(what, pose, q, scale)
 
         self._submit(f"planning the {what} pose", job, done)
         self._segment_planned = True
@@ -417,11 +416,22 @@ class Controller:
                 self._error("the robot-held profile is not seen by motion capture")
                 return
             x_g = self.executor.position_grasp(self.spec)
-            ee_start = self.kin.forward_kinematics(self.sample.q)
-            pose, grasp = self.executor.pick_pose(profile, x_g, ee_start)
-            self.grasp = grasp
+            q_start = self.sample.q.copy()
+
+            def job() -> tuple[np.ndarray | None, pin.SE3, GraspInfo]:
+                return self.executor.init_pick_object(profile, x_g, q_start)
+
+            def done(result: tuple[np.ndarray | None, pin.SE3, GraspInfo]) -> None:
+                q, pose, grasp = result
+                if q is None:
+                    self._error("no inverse kinematics solution for the approach pose above the robot's profile")
+                    return
+                self.grasp = grasp
+                self._start_segment("approach", pose, q, None)
+
             self._send_gripper("open", "home_reached")
-            self._plan_segment("approach", lambda: pose, posture=True)
+            self._submit("planning the approach", job, done)
+            self._segment_planned = True
             return
         if self._segment_finished() and not self._gripper_waiting():
             self._enter(State.PRE_GRASP)
@@ -492,34 +502,52 @@ class Controller:
         # the current joints, and pin it so later retargets never flip the approach.
         assert self.spec is not None and self.grasp is not None and self.human_filtered is not None
         human = self.human_filtered[1]
-        ee_start = self._planned_ee()
         seed = self.traj.q_d.copy()
         spec, grasp = self.spec, self.grasp
         version = self._human_version
+        if not self._measure_grasp():
+            return
+        ee_T_profile = self.ee_T_profile
 
-        def job() -> tuple[Any, np.ndarray | None]:
-            best = None
-            for cand in self.executor.align_candidates(human, ee_start, grasp, spec):
-                q = self.executor.solve(cand.ee_pose, seed, posture=True)
-                if q is not None and (best is None or np.linalg.norm(q - seed) < np.linalg.norm(best[1] - seed)):
-                    best = (cand, q)
-            return best if best is not None else (None, None)
+        def job() -> tuple[np.ndarray | None, Any, float | None]:
+            q, cand = self.executor.init_align_object(human, grasp, spec, seed, posture=True, ee_T_profile=ee_T_profile)
+            return q, cand, (self._tool_scale(seed, q) if q is not None else None)
 
-        def done(result: tuple[Any, np.ndarray | None]) -> None:
-            cand, q = result
-            if cand is None:
+        def done(result: tuple[np.ndarray | None, Any, float | None]) -> None:
+            q, cand, scale = result
+            if q is None:
                 self._error("no inverse kinematics solution to align with the person's profile")
                 return
             self.approach = cand.approach
             self._retargeted_version = version
             self._last_retarget_pose = human
-            scale = self._tool_scale(q)
             self._start_segment("alignment", cand.ee_pose, q, scale)
 
         self._submit("planning the alignment", job, done)
         self._segment_planned = True
 
+    def _measure_grasp(self) -> bool:
+        """The held profile's pose in the end-effector frame, from motion capture with the arm at rest.
+
+        False (and ERROR) when it is far from the planned grasp: the profile moved in the gripper.
+        """
+        assert self.grasp is not None and self.sample is not None
+        profile = self._fresh_pose("robot_profile")
+        if profile is None:
+            self._error("the robot-held profile is not seen by motion capture")
+            return False
+        measured = self.kin.forward_kinematics(self.sample.q).actInv(profile)
+        d = self.grasp.ee_T_profile.actInv(measured)
+        off, ang = float(np.linalg.norm(d.translation)), float(np.linalg.norm(pin.log3(d.rotation)))
+        if off > self.grasp_max_offset or ang > self.grasp_max_angle:
+            self._error(f"the profile sits {1000 * off:.0f} mm / {np.degrees(ang):.0f} deg off the planned grasp: "
+                        "it moved in the gripper")
+            return False
+        self.ee_T_profile = measured
+        return True
+
     def _retarget(self) -> None:
+        """A new alignment target from the latest filtered frame (not a 1 Hz timer)."""
         assert self.human_filtered is not None and self.spec is not None and self.grasp is not None
         human = self.human_filtered[1]
         version = self._human_version
@@ -530,31 +558,34 @@ class Controller:
                 self._retargeted_version = version
                 return
         seed = self.traj.target.copy()
-        ee_start = self._planned_ee()
-        spec, grasp, approach = self.spec, self.grasp, self.approach
+        q_from = self.traj.q_d.copy()
+        spec, grasp, approach, ee_T_profile = self.spec, self.grasp, self.approach, self.ee_T_profile
 
-        def job() -> tuple[Any, np.ndarray | None]:
-            for cand in self.executor.align_candidates(human, ee_start, grasp, spec):
-                if cand.approach == approach:
-                    return cand, self.executor.solve(cand.ee_pose, seed, posture=False)
-            return None, None
+        def job() -> tuple[np.ndarray | None, Any, float | None]:
+            q, cand = self.executor.init_align_object(human, grasp, spec, seed, approach=approach, posture=False,
+                                                      ee_T_profile=ee_T_profile)
+            return q, cand, (self._tool_scale(q_from, q) if q is not None else None)
 
-        def done(result: tuple[Any, np.ndarray | None]) -> None:
-            cand, q = result
+        def done(result: tuple[np.ndarray | None, Any, float | None]) -> None:
+            q, cand, scale = result
             self._retargeted_version = version
             if q is None:
                 # One unreachable frame is held over: the segment goes on to the last target.
                 self._set_alert("The person's profile is out of reach: holding the last target.", ALERT_WARN)
                 return
+            try:
+                self.traj.retarget(q, velocity_scale=scale)
+            except TrajectoryError as e:
+                self._set_alert(f"Retarget refused, holding the last target: {e}", ALERT_WARN)
+                return
             self._last_retarget_pose = human
-            self.traj.retarget(q, velocity_scale=self._tool_scale(q))
             self.target_pose = cand.ee_pose
             self.segment_events += 1
 
         self._submit("retargeting", job, done)
 
-    def _tool_scale(self, q_target: np.ndarray) -> float:
-        return tool_speed_scale(self.kin, self.traj.q_d, q_target, self.tool_speed_near_person, self.limits.dq_max)
+    def _tool_scale(self, q_from: np.ndarray, q_target: np.ndarray) -> float:
+        return tool_speed_scale(self.kin, q_from, q_target, self.tool_speed_near_person, self.limits.dq_max)
 
     def _aligned(self) -> bool:
         """ALIGNMENT -> ASSEMBLY: the end-effector reached the alignment pose, or contact took it up."""
@@ -577,7 +608,6 @@ class Controller:
         # Back out along the approach axis, clear of the assembled profiles.
         if not self._segment_planned:
             ee = self._planned_ee()
-            back = pin.SE3(ee.rotation, ee.translation - self.retreat_distance * ee.rotation[:, 2])
-            self._plan_segment("retreat", lambda: back, posture=False, near_person=True)
+            self._plan_segment("retreat", lambda: self.executor.retreat_pose(ee), posture=False, near_person=True)
         elif self._segment_finished():
             self._enter(State.DONE)

@@ -1,0 +1,52 @@
+<launch>
+  <!-- The whole system, as the thesis' hri_assembly_task.launch: the robot (franka_sim unless
+       use_real_robot), the controller, gripper_node, the operator GUI and RViz. -->
+  <arg name="use_real_robot" default="false" doc="true: no franka_sim; a robot bridge publishes the franka_state_controller topics and takes /franka_control commands"/>
+  <arg name="headless" default="false" doc="no GUI and no RViz (with operator:=scripted for unattended runs)"/>
+  <arg name="gui" default="$(eval not headless)" doc="the tkinter operator panel (scripts/GUI.py)"/>
+  <arg name="rviz" default="$(eval not headless)" doc="RViz with rviz/hri_assembly_task.rviz"/>
+  <arg name="viewer" default="false" doc="franka_sim's MuJoCo viewer (needs a display)"/>
+  <arg name="lockstep" default="true" doc="franka_sim integrates a step only once the controller answered it (deterministic); false: real time"/>
+  <arg name="scenario_file" default="$(find hri_assembly_task)/config/scenarios.yaml" doc="scenario / experiment file (docs/interfaces.md)"/>
+  <arg name="scenario" default="default" doc="the entry of scenario_file that sets the scene"/>
+  <arg name="seed" default="-1" doc="franka_sim's random seed; -1 takes the scenario's"/>
+  <arg name="operator" default="none" doc="none (a person uses the GUI) or scripted (makes the scenario's choice and says 'assembly done' once the profiles are in contact)"/>
+  <arg name="operator_timeout" default="120" doc="scripted operator: give up after this many seconds of sim time"/>
+  <arg name="record" default="" doc="if set, rosbag path for the signals of thesis 6.1"/>
+  <arg name="controller_mode" default="impedance" doc="impedance (thesis Eq. 3.4) or position"/>
+  <arg name="config" default="$(find hri_assembly_task)/config/hri_assembly_task.yaml" doc="every gain, limit, margin and rate"/>
+
+  <param name="/use_sim_time" value="$(eval not use_real_robot)"/>
+  <rosparam command="load" file="$(arg config)" ns="hri_assembly_task"/>
+
+  <include unless="$(arg use_real_robot)" file="$(find hri_assembly_task)/launch/franka_sim.launch">
+    <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="scenario_file" value="$(arg scenario_file)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="viewer" value="$(arg viewer)"/>
+    <arg name="load_config" value="false"/>
+  </include>
+
+  <node pkg="hri_assembly_task" type="controller_node" name="controller" output="screen" required="true">
+    <param name="lockstep" value="$(eval lockstep and not use_real_robot)"/>
+    <param name="mode" value="$(arg controller_mode)"/>
+  </node>
+  <node pkg="hri_assembly_task" type="gripper_node" name="gripper_node" output="screen">
+    <param name="driver" value="sim" unless="$(arg use_real_robot)"/>
+  </node>
+
+  <node if="$(eval operator == 'scripted')" pkg="hri_assembly_task" type="scripted_operator" name="scripted_operator"
+        output="screen" required="true">
+    <param name="scenario_file" value="$(arg scenario_file)"/>
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="timeout" value="$(arg operator_timeout)"/>
+  </node>
+
+  <node if="$(eval record != '')" pkg="rosbag" type="record" name="recorder"
+        args="-O $(arg record) /hri_assembly_task/data /hri_assembly_task/task_status /franka_sim/ground_truth /franka_state_controller/F_ext /hri_assembly_task/task_command /gripper_node/feedback"/>
+
+  <node if="$(arg gui)" pkg="hri_assembly_task" type="GUI.py" name="gui" output="screen"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find hri_assembly_task)/rviz/hri_assembly_task.rviz"/>
+  <node if="$(arg rviz)" pkg="hri_assembly_task" type="scene_markers" name="scene_markers"/>
+</launch>

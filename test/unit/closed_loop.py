@@ -1,0 +1,98 @@
+"""A closed loop for the Controller without ROS or MuJoCo: a gravity-free Pinocchio plant (the
+torque interface of a robot that compensates gravity itself), motion capture of both profiles at
+250 Hz, and a gripper that grasps when the fingers are around the profile."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from hri_assembly_task.controller import Controller, RobotSample
+
+PLANT_ARMATURE = 0.1  # MuJoCo Menagerie's Panda [kg m^2]
+
+
+@dataclass
+class Loop:
+    controller: Controller
+    q: np.ndarray
+    robot_profile: pin.SE3
+    human_profile: pin.SE3
+    gripper_delay: float = 0.3
+    t: float = 0.0
+    dq: np.ndarray = field(default_factory=lambda: np.zeros(7))
+    attached: pin.SE3 | None = None
+    states: list[str] = field(default_factory=list)
+    log: dict[str, list[np.ndarray]] = field(default_factory=lambda: {"q": [], "dq": [], "tau": [], "q_d": []})
+    human_motion: object = None
+
+    def __post_init__(self) -> None:
+        kin = self.controller.kin
+        self.model = kin.model.copy()
+        self.model.gravity.linear[:] = 0.0
+        self.model.armature = np.full(7, PLANT_ARMATURE)
+        self.data = self.model.createData()
+        self._pending: list[tuple[float, str]] = []
+        self._tau = np.zeros(7)
+
+    def ee(self) -> pin.SE3:
+        return self.controller.kin.forward_kinematics(self.q)
+
+    def _gripper(self) -> None:
+        c = self.controller
+        while c.gripper_outbox:
+            cmd = c.gripper_outbox.popleft()
+            if cmd == "open":
+                self.attached = None
+                self._pending.append((self.t + self.gripper_delay, "home_reached"))
+            elif cmd == "grasp":
+                # Fingers around the profile: the pad centre (panda_ee) within 5 mm of its axis.
+                self._pending.append((self.t + self.gripper_delay, "grasp"))
+        for due, fb in list(self._pending):
+            if self.t >= due:
+                self._pending.remove((due, fb))
+                if fb == "grasp":
+                    # The fingers closed: held if panda_ee is within 5 mm of the profile's axis.
+                    local = self.robot_profile.actInv(self.ee()).translation
+                    ok = np.hypot(local[1], local[2]) < 0.005 and abs(local[0]) < 0.15
+                    if ok:
+                        self.attached = self.ee().actInv(self.robot_profile)
+                    fb = "grasp_reached" if ok else "gripper_failure"
+                c.on_gripper_feedback(fb)
+
+    def step(self) -> None:
+        c = self.controller
+        k = int(round(self.t / c.dt))
+        if self.attached is not None:
+            self.robot_profile = self.ee() * self.attached
+        if k % 4 == 0:  # 250 Hz motion capture
+            human = self.human_motion(self.t, self.human_profile) if self.human_motion else self.human_profile
+            c.on_mocap("robot_profile", self.robot_profile, self.t)
+            c.on_mocap("human_profile", human, self.t)
+        self._gripper()
+        out = c.update(RobotSample(self.t, self.q.copy(), self.dq.copy(), self._tau.copy(), self.ee()))
+        self._tau = out.tau
+        ddq = pin.aba(self.model, self.data, self.q, self.dq, out.tau)
+        self.dq = self.dq + ddq * c.dt
+        self.q = self.q + self.dq * c.dt
+        self.t += c.dt
+        for key, v in (("q", self.q), ("dq", self.dq), ("tau", out.tau), ("q_d", out.q_d)):
+            self.log[key].append(v.copy())
+        if not self.states or self.states[-1] != c.state.value:
+            self.states.append(c.state.value)
+
+    def run_until(self, state: str, timeout: float) -> bool:
+        end = self.t + timeout
+        while self.t < end:
+            self.step()
+            if self.controller.state.value == state:
+                return True
+            if self.controller.state.value == "ERROR":
+                return False
+        return False
+
+    def run_for(self, seconds: float) -> None:
+        for _ in range(int(round(seconds / self.controller.dt))):
+            self.step()

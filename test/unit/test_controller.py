@@ -1,0 +1,127 @@
+"""The Controller's task logic in closed loop on a gravity-free Pinocchio plant (no ROS, no MuJoCo)."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from closed_loop import Loop
+from hri_assembly_task.alignment import alignment_error
+from hri_assembly_task.config import JointLimits
+from hri_assembly_task.controller import Controller
+from hri_assembly_task.task import ProfileGeometry, TaskSpec, find_scenario, pose_from_dict
+
+ROBOT, HUMAN = ProfileGeometry(0.33), ProfileGeometry(0.35)
+# The person's horizontal profile, front side, right hand: across the table, x_h toward -y (the
+# marker end on the operator's right), top face up.
+HORIZONTAL = pose_from_dict({"position": [0.55, 0.0, 0.25], "quaternion": [0.7071067811865476, 0, 0, -0.7071067811865476]}, "h")
+
+
+def make_loop(config, spec, human=None):
+    sc = find_scenario("config/scenarios.yaml", "default")
+    c = Controller(config)
+    loop = Loop(c, sc.robot_start.copy(), sc.robot_profile, human if human is not None else sc.human_profile)
+    loop.run_for(0.01)
+    c.command("start", spec)
+    return loop
+
+
+def check_limits(loop, limits):
+    q, dq, tau = (np.array(loop.log[k]) for k in ("q", "dq", "tau"))
+    assert np.all(q >= limits.q_min - 1e-6) and np.all(q <= limits.q_max + 1e-6)
+    assert np.all(np.abs(dq) <= limits.dq_max)
+    assert np.all(np.abs(tau) <= limits.tau_max + 1e-9)
+    assert np.all(np.abs(np.diff(tau, axis=0)) <= limits.dtau_max * 0.001 + 1e-9)
+
+
+def assemble(loop, spec, limits, timeout=30.0):
+    assert loop.run_until("ASSEMBLY", timeout), (loop.states, loop.controller.alert)
+    loop.run_for(1.0)
+    pos, ang = alignment_error(loop.human_profile, loop.robot_profile, spec, ROBOT, HUMAN)
+    assert pos < 0.002 and np.degrees(ang) < 1.0, (pos, np.degrees(ang))
+    check_limits(loop, limits)
+    return pos, ang
+
+
+class TestTask:
+    def test_default_l_task_end_to_end(self, config):
+        """L, robot holds the horizontal profile: the thesis' states in order, aligned within 2 mm / 1 deg,
+        no limit exceeded; 'assembly done' opens the gripper, the robot backs away: DONE."""
+        spec = TaskSpec()
+        loop = make_loop(config, spec)
+        assemble(loop, spec, JointLimits.from_config(config))
+        assert loop.states == ["IDLE", "APPROACH", "PRE_GRASP", "GRASP", "LIFT", "ALIGNMENT", "ASSEMBLY"]
+        loop.controller.command("assembly_done")
+        assert loop.run_until("DONE", 10.0), loop.states
+        assert loop.states[-3:] == ["RELEASE", "RETREAT", "DONE"]
+        assert loop.attached is None
+        assert loop.robot_profile.translation[2] > 0.05  # left where it was assembled, not dropped on the table
+
+    @pytest.mark.parametrize("task,t", [("L", 0.0), ("T", 50.0)])
+    def test_robot_holds_vertical(self, config, task, t):
+        """HumH_RobV: REORIENTATION turns the profile vertical, then it meets the person's horizontal one."""
+        spec = TaskSpec(task=task, t_percentage=t, assignment="HumH_RobV")
+        loop = make_loop(config, spec, HORIZONTAL)
+        assemble(loop, spec, JointLimits.from_config(config))
+        assert "REORIENTATION" in loop.states
+
+    def test_follows_the_person_on_every_frame(self, config):
+        """In ASSEMBLY the target follows the person's slow motion: 2 cm over 2 s is tracked to within 2 mm,
+        and the desired joint velocity never jumps at a retarget."""
+        spec = TaskSpec()
+        loop = make_loop(config, spec)
+        assemble(loop, spec, JointLimits.from_config(config))
+        c = loop.controller
+        t0 = loop.t
+        base = loop.human_profile
+        events0 = c.segment_events
+        loop.human_motion = lambda t, h: pin.SE3(h.rotation, h.translation + np.array([0.0, 0.01 * min(t - t0, 2.0), 0.0]))
+        start = len(loop.log["q_d"])
+        loop.run_for(3.0)
+        assert c.segment_events - events0 > 50  # retargeted on many frames, not once a second
+        moved = loop.human_motion(loop.t, base)
+        pos, ang = alignment_error(moved, loop.robot_profile, spec, ROBOT, HUMAN)
+        assert pos < 0.002 and np.degrees(ang) < 1.0
+        q_d = np.array(loop.log["q_d"][start:])
+        ddq = np.diff(q_d, 2, axis=0) / 1e-6
+        assert np.max(np.abs(ddq)) < 0.3 * JointLimits.from_config(config).ddq_max.max()
+
+
+class TestOperatorCommands:
+    def test_stop_and_resume(self, config):
+        """Stop holds the arm still (SAFE_HOLD); Resume continues the state it stopped in."""
+        loop = make_loop(config, TaskSpec())
+        loop.run_for(1.0)
+        assert loop.controller.state.value == "APPROACH"
+        loop.controller.command("stop")
+        loop.run_for(1.5)
+        assert loop.controller.state.value == "SAFE_HOLD"
+        assert np.max(np.abs(loop.log["dq"][-1])) < 0.01
+        q_held = loop.q.copy()
+        loop.run_for(0.5)
+        assert np.linalg.norm(loop.q - q_held) < 1e-3
+        loop.controller.command("resume")
+        assert loop.run_until("PRE_GRASP", 15.0), loop.states
+
+    def test_invalid_start_refused(self, config):
+        """A start with an invalid selection stays IDLE with the reason as an error alert."""
+        c = Controller(config)
+        sc = find_scenario("config/scenarios.yaml", "default")
+        loop = Loop(c, sc.robot_start.copy(), sc.robot_profile, sc.human_profile)
+        c.command("start", TaskSpec(task="Z"))
+        loop.run_for(0.01)
+        assert c.state.value == "IDLE" and c.alert_level == 3 and "task" in c.alert
+
+    def test_unreachable_person_is_an_error_with_a_reason(self, config):
+        """A person's profile 2 m away: ERROR after LIFT with the IK reason; nothing moves afterwards."""
+        far = pin.SE3(HORIZONTAL.rotation, np.array([2.0, 0.0, 0.3]))
+        loop = make_loop(config, TaskSpec(assignment="HumV_RobH"), far)
+        assert not loop.run_until("ASSEMBLY", 20.0)
+        c = loop.controller
+        assert c.state.value == "ERROR" and "align" in c.alert and c.alert_level == 3
+        loop.run_for(1.0)
+        q_held = loop.q.copy()
+        loop.run_for(1.0)
+        assert np.linalg.norm(loop.q - q_held) < 1e-4
+        c.command("reset")
+        loop.run_for(0.01)
+        assert c.state.value == "IDLE"
