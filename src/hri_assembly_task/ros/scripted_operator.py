@@ -1,0 +1,178 @@
+"""scripted_operator: the operator of an unattended run (make run without a display, experiments).
+
+It makes the scenario's choice in place of the GUI (the thesis' default: L-shape, the robot holds
+the horizontal profile), presses Start, prints the progress by state, and once the profiles are in
+contact and the robot has come to rest in ASSEMBLY it says "assembly done", as a person would after
+screwing them together. It ends with one line
+
+    RESULT success=<true|false> duration_s=<..> align_err_mm=<..> align_err_deg=<..>
+
+and exits 0 on success. The alignment error is the simulator's ground truth of the robot-held
+profile relative to the person's against the assembled pose (hri_assembly_task.alignment), taken
+when it says "assembly done"; the duration is the thesis' (6.3), over the run up to that moment.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import threading
+import time
+
+import numpy as np
+import rospy
+
+from hri_assembly_task.msg import Data, SimGroundTruth, TaskInfo
+
+from ..alignment import alignment_error
+from ..metrics import motion_window
+from ..task import ProfileGeometry, TaskSpec, find_scenario
+from .convert import fill_task_info, pose_to_se3
+from .params import node_config
+
+
+class ScriptedOperator:
+    def __init__(self) -> None:
+        cfg = node_config()
+        op = cfg["scripted_operator"]
+        scenario_file = rospy.get_param("~scenario_file", "")
+        name = rospy.get_param("~scenario", "default")
+        self.spec: TaskSpec = find_scenario(scenario_file, name).spec if scenario_file else TaskSpec()
+        self.timeout = float(rospy.get_param("~timeout", op["timeout"]))
+        self.settle_hold = float(op["settle_hold"])
+        self.contact_force = float(op["contact_force"])
+        self.contact_distance = float(op["contact_distance"])
+        self.give_up_after = float(op["assembly_give_up"])
+        self.success_mm, self.success_deg = float(op["success_align_mm"]), float(op["success_align_deg"])
+        prof = cfg["profiles"]
+        self.robot = ProfileGeometry(prof["robot"]["length"], prof["robot"]["width"], prof["robot"]["height"])
+        self.human = ProfileGeometry(prof["human"]["length"], prof["human"]["width"], prof["human"]["height"])
+        self.still = float(cfg["evaluation"]["duration"]["still_velocity"])
+        self.samples = int(cfg["evaluation"]["duration"]["moving_average_samples"])
+
+        self._lock = threading.Lock()
+        self.status: TaskInfo | None = None
+        self.gt: SimGroundTruth | None = None
+        self.t: list[float] = []
+        self.dq: list[tuple[float, ...]] = []
+        self.pub = rospy.Publisher("/hri_assembly_task/task_command", TaskInfo, queue_size=10)
+        rospy.Subscriber("/hri_assembly_task/task_status", TaskInfo, self._on_status, queue_size=20)
+        rospy.Subscriber("/hri_assembly_task/data", Data, self._on_data, queue_size=2000, tcp_nodelay=True)
+        rospy.Subscriber("/franka_sim/ground_truth", SimGroundTruth, self._on_gt, queue_size=10)
+
+    def _on_status(self, msg: TaskInfo) -> None:
+        with self._lock:
+            self.status = msg
+
+    def _on_data(self, msg: Data) -> None:
+        with self._lock:
+            self.t.append(msg.header.stamp.to_sec())
+            self.dq.append(msg.dq)
+
+    def _on_gt(self, msg: SimGroundTruth) -> None:
+        with self._lock:
+            self.gt = msg
+
+    def _send(self, command: str) -> None:
+        msg = TaskInfo(command=command)
+        msg.header.stamp = rospy.Time.now()
+        fill_task_info(msg, self.spec)
+        self.pub.publish(msg)
+
+    def _still_for(self, seconds: float) -> bool:
+        """The joint velocities (7-sample moving average) below the thesis' 0.005 rad/s for ``seconds``."""
+        with self._lock:
+            n = int(seconds / 0.001) + self.samples
+            if len(self.dq) < n:
+                return False
+            recent = np.abs(np.array(self.dq[-n:]))
+        ma = np.convolve(np.ones(self.samples) / self.samples, np.ones(1))  # kernel of the trailing average
+        v = np.max(np.array([np.convolve(recent[:, j], ma, mode="valid") for j in range(7)]), axis=0)
+        return bool(np.all(v < self.still))
+
+    def _alignment(self) -> tuple[float, float]:
+        with self._lock:
+            gt = self.gt
+        if gt is None:
+            return math.nan, math.nan
+        pos, ang = alignment_error(pose_to_se3(gt.human_profile), pose_to_se3(gt.robot_profile), self.spec,
+                                   self.robot, self.human)
+        return 1000.0 * pos, math.degrees(ang)
+
+    def _in_contact(self) -> bool:
+        with self._lock:
+            gt = self.gt
+        if gt is None:
+            return False
+        return gt.profile_contact_force_n > self.contact_force or self._alignment()[0] < 1000.0 * self.contact_distance
+
+    def _duration(self, t_end: float) -> float:
+        with self._lock:
+            t, dq = np.array(self.t), np.array(self.dq)
+        if len(t) < self.samples:
+            return math.nan
+        i_end = int(np.searchsorted(t, t_end, side="right")) - 1
+        w = motion_window(t, dq, self.still, self.samples, self.still, i_end=max(i_end, 0))
+        return w.duration
+
+    def run(self) -> int:
+        print(f"scripted operator: task {self.spec.task}, {self.spec.assignment}, hand {self.spec.hand}, "
+              f"table side {self.spec.table_side}, T at {self.spec.t_percentage:g} %", flush=True)
+        wall0 = time.monotonic()
+        while self.status is None and not rospy.is_shutdown():
+            if time.monotonic() - wall0 > 120.0:
+                print("scripted operator: no status from the controller within 120 s", flush=True)
+                return self._result(False, math.nan, math.nan, math.nan)
+            time.sleep(0.05)
+        started_at, last_state, assembly_t0, done_sent_t = None, None, None, None
+        align = (math.nan, math.nan)
+        duration = math.nan
+        last_start = -1e9
+        while not rospy.is_shutdown():
+            now = rospy.Time.now().to_sec()
+            with self._lock:
+                st = self.status
+            state = st.state if st is not None else ""
+            if state != last_state:
+                step = f" (step {st.step}/{st.steps})" if st is not None and st.steps else ""
+                print(f"[{now:8.3f} s] {state}{step}: {st.alert if st is not None else ''}", flush=True)
+                last_state = state
+            if started_at is None:
+                if state in ("IDLE", "DONE") and now - last_start > 1.0:
+                    self._send(TaskInfo.CMD_START)
+                    last_start = now
+                elif state not in ("IDLE", "DONE", ""):
+                    started_at = now
+            elif state == "ASSEMBLY" and done_sent_t is None:
+                assembly_t0 = assembly_t0 if assembly_t0 is not None else now
+                ready = self._still_for(self.settle_hold) and self._in_contact()
+                if ready or now - assembly_t0 > self.give_up_after:
+                    align = self._alignment()
+                    duration = self._duration(now)
+                    done_sent_t = now
+                    print(f"[{now:8.3f} s] operator: profiles {'in contact' if ready else 'NOT in contact'}; "
+                          f"screwing done, pressing 'Assembly done'", flush=True)
+                    self._send(TaskInfo.CMD_ASSEMBLY_DONE)
+            elif state == "DONE" and done_sent_t is not None:
+                ok = align[0] <= self.success_mm and align[1] <= self.success_deg
+                return self._result(ok, duration, *align)
+            elif state == "ERROR":
+                return self._result(False, duration, *self._alignment())
+            if started_at is not None and now - started_at > self.timeout:
+                print(f"scripted operator: timeout after {self.timeout:g} s of sim time in {state}", flush=True)
+                return self._result(False, duration, *self._alignment())
+            time.sleep(0.02)
+        return self._result(False, duration, *align)
+
+    @staticmethod
+    def _result(success: bool, duration: float, mm: float, deg: float) -> int:
+        print(f"RESULT success={'true' if success else 'false'} duration_s={duration:.3f} "
+              f"align_err_mm={mm:.3f} align_err_deg={deg:.3f}", flush=True)
+        return 0 if success else 1
+
+
+def main() -> None:
+    rospy.init_node("scripted_operator")
+    code = ScriptedOperator().run()
+    rospy.signal_shutdown("scripted operator finished")
+    sys.exit(code)
