@@ -1,0 +1,211 @@
+# The evaluation's experiments (scripts/run_experiments, `make experiments`), in the format of
+# docs/interfaces.md ("Scenario / experiment files"). Poses in panda_link0 (the table top is z = 0),
+# quaternions [w, x, y, z]; profile frames as in the thesis' Figure 3.3 (x toward the free end, the
+# marker base at the negative end, z the outward normal of a face).
+#
+# exp1 ... exp7: the thesis' Table 5.1 (L-shape, the robot holds the horizontal profile, HumV_RobH,
+# a right-handed operator in front of the table). The thesis gives no numbers for its poses; ours
+# are on the table in front of the robot, within reach:
+#   robot start postures  A  Franka's ready pose                 panda_ee at (0.31, 0.00, 0.39)
+#                         B  swung to the right (toward R1)      panda_ee at (0.36, -0.21, 0.38)
+#                         C  swung to the left, lower, wrist turned   at (0.43, 0.18, 0.29)
+#                         D  high and stretched                  panda_ee at (0.45, 0.00, 0.55)
+#     all inside Table 4.1 by at least 0.7 rad, manipulability 0.08-0.09 (A's), x of panda_ee within
+#     50 deg of +x so that Eq. 5.1 picks x_ee = +x_r for R1 and R2 (the case in which Algorithm 7
+#     brings the profile's free end to the person's);
+#   robot-held profile    R1 lying on the table along +x at (0.45, -0.25), z up (z = 0.01: half of 20 mm)
+#                         R2 lying at (0.38, -0.40), turned 25 deg about z
+#   human-held profile    H1 upright at (0.62, 0.05, 0.35), marker end on top (x_h down), z_h toward
+#                            the robot (-x): its lower tip 0.175 m above the table
+#                         H2 as H1 at (0.60, 0.10, 0.36), tilted 12 deg sideways (about the world x axis)
+#
+# v_*: the robot holds the vertical profile (HumH_RobV), which the thesis ran only in simulation
+# (6.2): the person holds theirs horizontal with z_h up, the free end (+x_h) where the robot's
+# profile meets it: for a right-handed operator on their left (thesis 5.2, REORIENTATION), for a
+# left-handed one on their right. Table sides: front = the person across the table from the robot
+# (at +x, facing it), side = at the robot's right (-y), angle = at the front-right corner.
+# h_T50: a T with the robot holding the horizontal profile.
+experiments:
+  # ---------------------------------------------------------------- Table 5.1
+  - name: exp1                     # A, R1, H1
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    seed: 101
+  - name: exp2                     # A, R1, H2
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.60, 0.10, 0.36], quaternion: [0.073913, -0.703233, -0.073913, 0.703233]}
+    seed: 102
+  - name: exp3                     # A, R2, H1
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.38, -0.40, 0.01], quaternion: [0.976296, 0.0, 0.0, 0.21644]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    seed: 103
+  - name: exp4                     # A, R2, H2
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.38, -0.40, 0.01], quaternion: [0.976296, 0.0, 0.0, 0.21644]}
+    human_profile: {position: [0.60, 0.10, 0.36], quaternion: [0.073913, -0.703233, -0.073913, 0.703233]}
+    seed: 104
+  - name: exp5                     # B, R1, H1
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [-0.7, -0.5, 0.1, -2.2, 0.1, 1.75, 0.2]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    seed: 105
+  - name: exp6                     # C, R1, H1
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.6, -0.35, -0.1, -2.3, -0.2, 2.0, 1.2]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    seed: 106
+  - name: exp7                     # D, R1, H1
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.3, 0.0, -1.6, 0.0, 1.4, 0.785]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    seed: 107
+  # ---------------------------------------------------------------- T, the robot holds the horizontal profile
+  - name: h_T50                    # A, R1, H1; meets the person's profile halfway between its middle and its tip
+    task: T
+    t_percentage: 50
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.40], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    seed: 108
+  # ---------------------------------------------------------------- the robot holds the vertical profile
+  - name: v_L_front_right          # person at +x; x_h = -y (the free end on their left)
+    task: L
+    t_percentage: 0
+    assignment: HumH_RobV
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.55, 0.15, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, -0.7071067811865476]}
+    seed: 201
+  - name: v_T0_front_right         # T at the middle of the person's profile
+    task: T
+    t_percentage: 0
+    assignment: HumH_RobV
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.55, 0.05, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, -0.7071067811865476]}
+    seed: 202
+  - name: v_T50_front_right        # T halfway to the tip
+    task: T
+    t_percentage: 50
+    assignment: HumH_RobV
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.55, 0.10, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, -0.7071067811865476]}
+    seed: 203
+  - name: v_T80_front_right        # T near the tip
+    task: T
+    t_percentage: 80
+    assignment: HumH_RobV
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.55, 0.13, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, -0.7071067811865476]}
+    seed: 204
+  - name: v_L_front_left           # a left-handed operator: x_h = +y (the free end on their right)
+    task: L
+    t_percentage: 0
+    assignment: HumH_RobV
+    hand: left
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.55, -0.05, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, 0.7071067811865476]}
+    seed: 205
+  - name: v_T50_front_left
+    task: T
+    t_percentage: 50
+    assignment: HumH_RobV
+    hand: left
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.55, -0.05, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, 0.7071067811865476]}
+    seed: 206
+  - name: v_L_side_right           # person at -y facing +y; x_h = -x (their left)
+    task: L
+    t_percentage: 0
+    assignment: HumH_RobV
+    hand: right
+    table_side: side
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.50, 0.15, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.55, -0.35, 0.22], quaternion: [0.0, 0.0, 0.0, 1.0]}
+    seed: 207
+  - name: v_L_side_left            # x_h = +x (their right)
+    task: L
+    t_percentage: 0
+    assignment: HumH_RobV
+    hand: left
+    table_side: side
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.50, 0.15, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.35, -0.35, 0.22], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    seed: 208
+  - name: v_L_angle_right          # person at the front-right corner facing (-x, +y); x_h toward their left
+    task: L
+    t_percentage: 0
+    assignment: HumH_RobV
+    hand: right
+    table_side: angle
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, 0.20, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.60, -0.15, 0.22], quaternion: [0.382683, 0.0, 0.0, -0.92388]}
+    seed: 209
+  - name: v_T50_angle_right
+    task: T
+    t_percentage: 50
+    assignment: HumH_RobV
+    hand: right
+    table_side: angle
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, 0.20, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.60, -0.15, 0.22], quaternion: [0.382683, 0.0, 0.0, -0.92388]}
+    seed: 210

@@ -1,0 +1,245 @@
+"""One experiment run end to end: roslaunch on a private master, headless, in lockstep.
+
+The launch contract (the bring-up's ``launch/hri_assembly_task.launch``)::
+
+    roslaunch -p PORT hri_assembly_task hri_assembly_task.launch headless:=true lockstep:=true \\
+        scenario_file:=<abs path> scenario:=<name> operator:=scripted record:=<abs path of the bag>
+
+ends by itself when the scripted operator node (required="true") finishes, after DONE or ERROR or
+its own timeout. Every run gets a free port and its own ROS_MASTER_URI on the loopback interface,
+so it never meets a user's master nor another run; its logs go to ``DIR/logs/<name>``. On our
+timeout or on Ctrl-C the launch gets SIGINT (roslaunch then stops its nodes and rosbag closes the
+bag), then SIGTERM and SIGKILL to its process group if it does not end. The states are followed,
+for the console, with ``rostopic echo -p`` on the status topic. Nothing here imports rospy: the
+ROS side runs in the child processes.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+from ..config import load_config
+
+
+class RunError(RuntimeError):
+    """The run could not be started (roslaunch or rostopic not found, bad paths)."""
+
+
+@dataclass(frozen=True)
+class LaunchSpec:
+    """How an experiment is launched (config ``evaluation.run``); times [s] of wall clock."""
+
+    package: str = "hri_assembly_task"
+    launch_file: str = "hri_assembly_task.launch"
+    timeout_s: float = 1200.0
+    grace_s: float = 20.0
+    status_topic: str = "/hri_assembly_task/task_status"
+    extra_args: tuple[str, ...] = ()
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any] | None = None) -> "LaunchSpec":
+        ev = (load_config() if cfg is None else cfg)["evaluation"]
+        r = ev["run"]
+        return cls(
+            package=str(r["launch_package"]),
+            launch_file=str(r["launch_file"]),
+            timeout_s=float(r["timeout_s"]),
+            grace_s=float(r["shutdown_grace_s"]),
+            status_topic=str(ev["topics"]["status"]),
+        )
+
+
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that nothing listens on now (the OS picks it)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def ros_env(port: int, log_dir: Path, base: Mapping[str, str] | None = None) -> dict[str, str]:
+    """The environment of one run: its own master on 127.0.0.1:port, logs in ``log_dir``."""
+    env = dict(os.environ if base is None else base)
+    env.pop("ROS_HOSTNAME", None)
+    env.update(ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1", ROS_LOG_DIR=str(log_dir),
+               PYTHONUNBUFFERED="1")
+    return env
+
+
+def launch_command(spec: LaunchSpec, scenario_file: Path, scenario: str, bag: Path, port: int) -> list[str]:
+    """The roslaunch command line of the launch contract (paths made absolute)."""
+    return [
+        "roslaunch", "-p", str(port), spec.package, spec.launch_file,
+        "headless:=true", "lockstep:=true",
+        f"scenario_file:={Path(scenario_file).resolve()}", f"scenario:={scenario}",
+        "operator:=scripted", f"record:={Path(bag).resolve()}", *spec.extra_args,
+    ]
+
+
+def stop_process_group(proc: subprocess.Popen, grace_s: float) -> None:
+    """End ``proc`` and its process group (started with start_new_session): SIGINT, SIGTERM, SIGKILL."""
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+        if proc.poll() is not None:
+            break
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            break
+        try:
+            proc.wait(timeout=grace_s)
+        except subprocess.TimeoutExpired:
+            continue
+    # The group may outlive its leader (a node that ignores SIGINT): make sure it is gone.
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+class StateMonitor(threading.Thread):
+    """Follows the controller's state on the status topic and calls ``on_state(state)`` on each change.
+
+    Runs ``rostopic echo -p TOPIC`` (CSV lines) in the run's environment, restarting it while the
+    master is not up yet, until :meth:`stop`.
+    """
+
+    def __init__(self, topic: str, env: Mapping[str, str], on_state: Callable[[str], None]) -> None:
+        super().__init__(daemon=True)
+        self.topic, self.env, self.on_state = topic, dict(env), on_state
+        self.states: list[str] = []
+        self._stop = threading.Event()
+        self._lock = threading.Lock()  # no new rostopic may start once stop() has looked for one
+        self._proc: subprocess.Popen | None = None
+
+    def run(self) -> None:
+        while True:
+            with self._lock:
+                if self._stop.is_set():
+                    return
+                self._proc = proc = subprocess.Popen(
+                    ["rostopic", "echo", "-p", self.topic], env=self.env, stdout=subprocess.PIPE,
+                    stderr=subprocess.DEVNULL, text=True, start_new_session=True,
+                )
+            col = None
+            assert proc.stdout is not None
+            for line in proc.stdout:
+                parts = line.rstrip("\n").split(",")
+                if line.startswith("%"):
+                    col = parts.index("field.state") if "field.state" in parts else None
+                elif col is not None and len(parts) > col and parts[col] and (not self.states or self.states[-1] != parts[col]):
+                    self.states.append(parts[col])
+                    self.on_state(parts[col])
+            proc.wait()
+            self._stop.wait(1.0)
+
+    def stop(self) -> None:
+        with self._lock:
+            self._stop.set()
+            proc = self._proc
+        if proc is not None and proc.poll() is None:
+            stop_process_group(proc, 2.0)
+        self.join(timeout=5.0)
+
+
+def finalize_bag(bag: Path, env: Mapping[str, str] | None = None) -> Path | None:
+    """The closed bag at ``bag``; an unfinished recording ``bag.active`` is reindexed into it.
+
+    None when there is neither.
+    """
+    if bag.is_file():
+        return bag
+    active = Path(str(bag) + ".active")
+    if not active.is_file():
+        return None
+    subprocess.run(["rosbag", "reindex", "-q", str(active)], env=None if env is None else dict(env),
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+    backup = active.with_name(active.name.replace(".bag.active", ".bag.orig.active"))
+    if backup.is_file():
+        backup.unlink()
+    active.rename(bag)
+    return bag
+
+
+@dataclass
+class RunResult:
+    """What happened to one launch: exit code, whether we stopped it, the bag and log, the states seen."""
+
+    returncode: int | None
+    timed_out: bool
+    interrupted: bool
+    wall_s: float
+    bag: Path | None
+    log: Path
+    states: list[str] = field(default_factory=list)
+
+    @property
+    def message(self) -> str:
+        if self.interrupted:
+            return "interrupted (Ctrl-C)"
+        if self.timed_out:
+            return f"stopped after the {self.wall_s:.0f} s timeout"
+        if self.bag is None:
+            return f"roslaunch exited with {self.returncode} and no bag was recorded (see {self.log})"
+        return f"roslaunch exited with {self.returncode}"
+
+
+def run_experiment(
+    spec: LaunchSpec,
+    scenario_file: Path,
+    scenario: str,
+    bag: Path,
+    log_dir: Path,
+    on_state: Callable[[str, float], None] | None = None,
+) -> RunResult:
+    """Run one experiment through the launch contract and wait for it (at most ``spec.timeout_s``).
+
+    ``on_state(state, wall seconds since start)`` is called at every state change seen on the
+    status topic. The launch output goes to ``log_dir/roslaunch.log``. A previous bag of the same
+    name is removed first, so a stale bag never passes for a new run.
+    """
+    for tool in ("roslaunch", "rostopic"):
+        if shutil.which(tool) is None:
+            raise RunError(f"{tool} not found on PATH: source env.sh first")
+    if not Path(scenario_file).is_file():
+        raise RunError(f"{scenario_file}: no such experiment file")
+    bag = Path(bag).resolve()
+    bag.parent.mkdir(parents=True, exist_ok=True)
+    for old in (bag, Path(str(bag) + ".active")):
+        if old.exists():
+            old.unlink()
+    log_dir = Path(log_dir).resolve()
+    log_dir.mkdir(parents=True, exist_ok=True)
+    log = log_dir / "roslaunch.log"
+    port = free_port()
+    env = ros_env(port, log_dir)
+    t0 = time.monotonic()
+    monitor = StateMonitor(spec.status_topic, env, lambda s: on_state(s, time.monotonic() - t0) if on_state else None)
+    timed_out = interrupted = False
+    with open(log, "w", encoding="utf-8") as logf:
+        proc = subprocess.Popen(launch_command(spec, scenario_file, scenario, bag, port), env=env,
+                                stdout=logf, stderr=subprocess.STDOUT, start_new_session=True)
+        monitor.start()
+        try:
+            while proc.poll() is None:
+                if time.monotonic() - t0 > spec.timeout_s:
+                    timed_out = True
+                    stop_process_group(proc, spec.grace_s)
+                    break
+                time.sleep(0.2)
+        except KeyboardInterrupt:
+            interrupted = True
+            stop_process_group(proc, spec.grace_s)
+        finally:
+            monitor.stop()
+            if proc.poll() is None:
+                stop_process_group(proc, spec.grace_s)
+    return RunResult(proc.returncode, timed_out, interrupted, time.monotonic() - t0,
+                     finalize_bag(bag, env), log, list(monitor.states))

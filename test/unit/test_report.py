@@ -1,0 +1,77 @@
+"""metrics.csv and table.md (Table 6.1's layout, beside the thesis' values)."""
+
+import csv
+
+import numpy as np
+import pytest
+
+from hri_assembly_task.evaluation.report import (
+    CSV_COLUMNS, ReportError, ThesisTable, mean_sd, table_markdown, write_metrics_csv,
+)
+from hri_assembly_task.metrics import ExperimentMetrics
+
+
+def row(name, duration, ee, joint, tau, success=True):
+    return ExperimentMetrics(name, success, "DONE" if success else "ERROR", duration, ee, joint, tau,
+                             0.5, 0.2, 12.0, 0, tau_rms_measured_nm=9.0)
+
+
+class TestCsv:
+    def test_exact_columns_and_values(self, tmp_path):
+        """The header is exactly the issue's columns; booleans true/false, missing numbers nan."""
+        rows = [row("exp1", 20.0, 0.001, 0.002, 3.0), ExperimentMetrics.not_evaluated("exp2", "no bag")]
+        path = write_metrics_csv(tmp_path / "metrics.csv", rows)
+        with open(path, newline="") as f:
+            lines = list(csv.reader(f))
+        assert lines[0] == ["name", "success", "final_state", "duration_s", "ee_rmse_m", "joint_rmse_rad", "tau_rms_nm",
+                            "align_err_mm", "align_err_deg", "max_contact_force_n", "limit_violations"]
+        assert tuple(lines[0]) == CSV_COLUMNS
+        assert lines[1] == ["exp1", "true", "DONE", "20.0", "0.001", "0.002", "3.0", "0.5", "0.2", "12.0", "0"]
+        assert lines[2][:3] == ["exp2", "false", "NO_DATA"] and lines[2][3:] == ["nan"] * 8
+
+    def test_extra_columns(self, tmp_path):
+        """Further columns (the safety issue's) follow the standard ones, from each row's extra; absent = nan."""
+        a, b = row("f1", 20.0, 0.001, 0.002, 3.0), row("f2", 21.0, 0.001, 0.002, 3.0)
+        a.extra.update(fault_reaction="SAFE_HOLD", fault_recovered=True)
+        path = write_metrics_csv(tmp_path / "m.csv", [a, b], ["fault_reaction", "fault_recovered"])
+        with open(path, newline="") as f:
+            lines = list(csv.reader(f))
+        assert lines[0][-2:] == ["fault_reaction", "fault_recovered"]
+        assert lines[1][-2:] == ["SAFE_HOLD", "true"] and lines[2][-2:] == ["nan", "nan"]
+        with pytest.raises(ReportError, match="standard columns"):
+            write_metrics_csv(tmp_path / "x.csv", [a], ["success"])
+
+
+class TestTable:
+    def test_mean_sd_reproduces_the_thesis(self, config):
+        """mean_sd on the thesis' own Table 6.1 rows gives its Mean ± SD row (sample SD): 32.485 ± 2.393 s, ..."""
+        th = ThesisTable.from_config(config)
+        cols = np.array(list(th.rows.values()))
+        for j, (m, s) in enumerate(th.mean_sd):
+            got_m, got_s, n = mean_sd(cols[:, j])
+            assert n == 7
+            assert got_m == pytest.approx(m, abs=0.6 * 10 ** -[3, 4, 4, 2][j])
+            assert got_s == pytest.approx(s, abs=0.6 * 10 ** -[3, 4, 4, 2][j])
+
+    def test_mean_sd_skips_nan(self):
+        """Means skip missing values; one value has no SD; none has no mean."""
+        assert mean_sd([20.0, float("nan"), 24.0])[:2] == (22.0, pytest.approx(np.sqrt(8.0)))
+        m, s, n = mean_sd([5.0])
+        assert (m, n) == (5.0, 1) and np.isnan(s)
+        assert mean_sd([])[2] == 0
+
+    def test_layout(self, config):
+        """Table 6.1's header and a Mean ± SD row, ours beside the thesis' for exp1 ... exp7, others apart."""
+        th = ThesisTable.from_config(config)
+        rows = [row("exp1", 20.0, 0.001, 0.002, 3.0), row("exp2", 22.0, 0.002, 0.003, 4.0),
+                row("exp3", 24.0, 0.003, 0.004, 5.0), row("v_L", 30.0, 0.004, 0.005, 6.0, success=False)]
+        md = table_markdown(rows, th)
+        lines = md.splitlines()
+        head = next(ln for ln in lines if ln.startswith("| Exp | Duration [s]"))
+        assert head.startswith("| Exp | Duration [s] | End-effector RMSE [m] | Joint position RMSE [rad] | τ_RMS mean [Nm] |")
+        assert "| exp1 | 20.000 | 0.00100 | 0.00200 | 3.00 | 30.440 | 0.0083 | 0.0062 | 10.50 |" in lines
+        assert "| Mean ± SD | 22.000 ± 2.000 | 0.00200 ± 0.00100 | 0.00300 ± 0.00100 | 4.00 ± 1.00 " \
+               "| 32.485 ± 2.393 | 0.0084 ± 0.0015 | 0.0066 ± 0.0008 | 11.07 ± 0.68 |" in lines
+        assert "| v_L | 30.000 | 0.00400 | 0.00500 | 6.00 |" in lines
+        assert "| Mean ± SD | 30.000 | 0.00400 | 0.00500 | 6.00 |" in lines
+        assert "3 of 4 runs succeeded; failed: v_L" in md
