@@ -3,6 +3,7 @@
 #   make test         set-up, then the core's pytest suite and the rostest integration tests
 #   make run          the main job
 #   make bench        benchmarks, printing their figures
+#   make experiments  the evaluation's experiments (config/experiments.yaml) into results/experiments
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
 ROOT := $(abspath .)
@@ -13,10 +14,10 @@ STAMPS := $(ROOT)/.stamps
 WITH_ENV := source $(ROOT)/env.sh &&
 CATKIN_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv)
 
-.PHONY: help setup apt test unit rostest run bench clean
+.PHONY: help setup apt test unit rostest run bench experiments clean
 
 help:
-	@echo "make setup | test | run | bench   (see README.md)"
+	@echo "make setup | test | run | bench | experiments   (see README.md)"
 
 setup: apt $(STAMPS)/requirements $(STAMPS)/catkin
 
@@ -52,6 +53,9 @@ run: setup
 
 bench: setup
 	$(WITH_ENV) python bench/run_all.py
+
+experiments: setup
+	$(WITH_ENV) python scripts/run_experiments --experiments config/experiments.yaml --out results/experiments
 
 clean:
 	rm -rf $(WS) $(STAMPS) results test_artifacts

@@ -17,6 +17,7 @@ ROS side runs in the child processes.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import signal
 import socket
@@ -30,13 +31,19 @@ from typing import Any, Callable, Mapping
 from ..config import load_config
 
 
+ANSI = re.compile(r"\x1b\[[0-9;]*m")  # roslaunch colours its errors
+
+
 class RunError(RuntimeError):
     """The run could not be started (roslaunch or rostopic not found, bad paths)."""
 
 
 @dataclass(frozen=True)
 class LaunchSpec:
-    """How an experiment is launched (config ``evaluation.run``); times [s] of wall clock."""
+    """How an experiment is launched (config ``evaluation.run``); times [s] of wall clock.
+
+    ``package`` empty: ``launch_file`` is a path to the launch file instead of a name in a package.
+    """
 
     package: str = "hri_assembly_task"
     launch_file: str = "hri_assembly_task.launch"
@@ -76,12 +83,31 @@ def ros_env(port: int, log_dir: Path, base: Mapping[str, str] | None = None) -> 
 
 def launch_command(spec: LaunchSpec, scenario_file: Path, scenario: str, bag: Path, port: int) -> list[str]:
     """The roslaunch command line of the launch contract (paths made absolute)."""
+    target = [spec.package, spec.launch_file] if spec.package else [str(Path(spec.launch_file).resolve())]
     return [
-        "roslaunch", "-p", str(port), spec.package, spec.launch_file,
+        "roslaunch", "-p", str(port), *target,
         "headless:=true", "lockstep:=true",
         f"scenario_file:={Path(scenario_file).resolve()}", f"scenario:={scenario}",
         "operator:=scripted", f"record:={Path(bag).resolve()}", *spec.extra_args,
     ]
+
+
+def check_launch(spec: LaunchSpec, scenario_file: Path, scenario: str, log_dir: Path) -> None:
+    """RunError unless roslaunch can resolve the launch file with the contract's arguments.
+
+    ``roslaunch --files`` loads the launch tree without starting anything, so a missing launch file
+    or a missing argument is one clear message instead of a failed run per experiment.
+    """
+    if shutil.which("roslaunch") is None:
+        raise RunError("roslaunch not found on PATH: source env.sh first")
+    log_dir.mkdir(parents=True, exist_ok=True)
+    cmd = launch_command(spec, scenario_file, scenario, log_dir / "check.bag", 0)
+    cmd = ["roslaunch", "--files", *cmd[3:]]
+    r = subprocess.run(cmd, env=ros_env(free_port(), log_dir), capture_output=True, text=True, check=False)
+    if r.returncode != 0:
+        lines = [ln for ln in (r.stderr + r.stdout).splitlines() if ln.strip() and "traceback" not in ln.lower()]
+        reason = lines[-1] if lines else f"exit code {r.returncode}"
+        raise RunError(f"cannot launch {' '.join(cmd[2:4])}: {ANSI.sub('', reason).strip()}")
 
 
 def stop_process_group(proc: subprocess.Popen, grace_s: float) -> None:
@@ -115,14 +141,14 @@ class StateMonitor(threading.Thread):
         super().__init__(daemon=True)
         self.topic, self.env, self.on_state = topic, dict(env), on_state
         self.states: list[str] = []
-        self._stop = threading.Event()
+        self._halt = threading.Event()
         self._lock = threading.Lock()  # no new rostopic may start once stop() has looked for one
         self._proc: subprocess.Popen | None = None
 
     def run(self) -> None:
         while True:
             with self._lock:
-                if self._stop.is_set():
+                if self._halt.is_set():
                     return
                 self._proc = proc = subprocess.Popen(
                     ["rostopic", "echo", "-p", self.topic], env=self.env, stdout=subprocess.PIPE,
@@ -138,11 +164,11 @@ class StateMonitor(threading.Thread):
                     self.states.append(parts[col])
                     self.on_state(parts[col])
             proc.wait()
-            self._stop.wait(1.0)
+            self._halt.wait(1.0)
 
     def stop(self) -> None:
         with self._lock:
-            self._stop.set()
+            self._halt.set()
             proc = self._proc
         if proc is not None and proc.poll() is None:
             stop_process_group(proc, 2.0)
@@ -170,14 +196,19 @@ def finalize_bag(bag: Path, env: Mapping[str, str] | None = None) -> Path | None
 
 @dataclass
 class RunResult:
-    """What happened to one launch: exit code, whether we stopped it, the bag and log, the states seen."""
+    """What happened to one launch: exit code, whether we stopped it, the bag and log, the states seen.
+
+    pid: roslaunch's process id, also its process group's id (the group is gone when this returns).
+    """
 
     returncode: int | None
     timed_out: bool
     interrupted: bool
     wall_s: float
+    timeout_s: float
     bag: Path | None
     log: Path
+    pid: int
     states: list[str] = field(default_factory=list)
 
     @property
@@ -185,7 +216,7 @@ class RunResult:
         if self.interrupted:
             return "interrupted (Ctrl-C)"
         if self.timed_out:
-            return f"stopped after the {self.wall_s:.0f} s timeout"
+            return f"stopped at the {self.timeout_s:.0f} s timeout"
         if self.bag is None:
             return f"roslaunch exited with {self.returncode} and no bag was recorded (see {self.log})"
         return f"roslaunch exited with {self.returncode}"
@@ -241,5 +272,5 @@ def run_experiment(
             monitor.stop()
             if proc.poll() is None:
                 stop_process_group(proc, spec.grace_s)
-    return RunResult(proc.returncode, timed_out, interrupted, time.monotonic() - t0,
-                     finalize_bag(bag, env), log, list(monitor.states))
+    return RunResult(proc.returncode, timed_out, interrupted, time.monotonic() - t0, spec.timeout_s,
+                     finalize_bag(bag, env), log, proc.pid, list(monitor.states))

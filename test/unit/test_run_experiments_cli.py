@@ -1,0 +1,114 @@
+"""scripts/run_experiments as a user runs it: bad files, --only, evaluating bags, a launch end to end, Ctrl-C."""
+
+import csv
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+from synthetic import synthetic_run
+from synthetic_bag import write_bag
+
+ROOT = Path(__file__).resolve().parents[2]
+SCRIPT = ROOT / "scripts" / "run_experiments"
+FIXTURE = ROOT / "test" / "unit" / "fixtures" / "run_contract.launch"
+EXPERIMENTS = ROOT / "config" / "experiments.yaml"
+needs_ros = pytest.mark.skipif(shutil.which("roslaunch") is None, reason="roslaunch not on PATH (source env.sh)")
+
+
+def run(*args, timeout=120):
+    return subprocess.run([sys.executable, str(SCRIPT), *map(str, args)], capture_output=True, text=True, timeout=timeout)
+
+
+def two_experiments(tmp_path: Path) -> Path:
+    entries = yaml.safe_load(EXPERIMENTS.read_text())["experiments"][:2]
+    path = tmp_path / "two.yaml"
+    path.write_text(yaml.safe_dump({"experiments": entries}))
+    return path
+
+
+class TestArguments:
+    def test_bad_entry_named(self, tmp_path):
+        """A bad field in the second entry: exit code 2 and a message naming the entry and the field."""
+        entries = yaml.safe_load(EXPERIMENTS.read_text())["experiments"][:2]
+        entries[1]["name"] = "bad"
+        entries[1]["task"] = "Z"
+        path = tmp_path / "bad.yaml"
+        path.write_text(yaml.safe_dump({"experiments": entries}))
+        r = run("--experiments", path, "--out", tmp_path / "out")
+        assert r.returncode == 2
+        assert "experiments[1] (bad).task: 'Z' is not one of" in r.stderr
+
+    def test_missing_file_and_unknown_name(self, tmp_path):
+        """A missing file and an --only name that is not in the file both exit with 2 and say so."""
+        r = run("--experiments", tmp_path / "none.yaml", "--out", tmp_path / "out")
+        assert r.returncode == 2 and "none.yaml" in r.stderr
+        r = run("--experiments", EXPERIMENTS, "--out", tmp_path / "out", "--only", "exp9")
+        assert r.returncode == 2 and "no experiment named ['exp9']" in r.stderr
+
+
+@needs_ros
+def test_launch_file_missing(tmp_path):
+    """Without the launch file nothing runs: exit code 2 and roslaunch's reason, not one failure per experiment."""
+    r = run("--experiments", EXPERIMENTS, "--out", tmp_path / "out", "--launch", tmp_path / "none.launch")
+    assert r.returncode == 2 and "cannot launch" in r.stderr and "none.launch" in r.stderr
+    assert not (tmp_path / "out" / "metrics.csv").exists()
+
+
+class TestEvaluateOnly:
+    def test_outputs(self, tmp_path):
+        """With a good bag for exp1 and none for exp2: metrics.csv (both rows), table.md, exp1.png, the table printed,
+        exit code 1 because exp2 could not be evaluated."""
+        out = tmp_path / "out"
+        out.mkdir()
+        write_bag(out / "exp1.bag", synthetic_run()[0])
+        r = run("--experiments", two_experiments(tmp_path), "--out", out, "--evaluate-only")
+        assert r.returncode == 1, r.stderr
+        with open(out / "metrics.csv", newline="") as f:
+            rows = list(csv.DictReader(f))
+        assert [(x["name"], x["success"], x["final_state"]) for x in rows] == [("exp1", "true", "DONE"), ("exp2", "false", "NO_DATA")]
+        assert float(rows[0]["duration_s"]) == pytest.approx(0.606, abs=1e-6)
+        assert float(rows[0]["align_err_mm"]) == pytest.approx(1.0, abs=1e-6)
+        assert (out / "exp1.png").is_file() and not (out / "exp2.png").exists()
+        table = (out / "table.md").read_text()
+        assert "| Mean ± SD |" in table and "| exp1 | 0.606 |" in table and table.strip() in r.stdout
+        assert "ASSEMBLY" in r.stdout and "no such bag" in r.stdout
+
+
+@needs_ros
+class TestLaunch:
+    def test_end_to_end_with_a_contract_launch(self, tmp_path):
+        """Through a launch with the contract's arguments (the fixture records the status only): the states are
+        printed as they come, the bag is kept, and its lack of telemetry is reported as a failed row, exit code 1."""
+        out = tmp_path / "out"
+        r = run("--experiments", EXPERIMENTS, "--out", out, "--only", "exp1", "--launch", FIXTURE, timeout=180)
+        assert r.returncode == 1, r.stdout + r.stderr
+        lines = r.stdout.splitlines()
+        states = [ln.split()[-1] for ln in lines if " s wall  " in ln]
+        assert states == ["IDLE", "APPROACH", "DONE"]
+        assert (out / "exp1.bag").is_file() and (out / "logs" / "exp1" / "roslaunch.log").is_file()
+        assert "no telemetry on /hri_assembly_task/data" in r.stdout
+
+    def test_ctrl_c(self, tmp_path):
+        """Ctrl-C during a run stops the launch and every process of it, writes what there is and exits with 130."""
+        out = tmp_path / "out"
+        proc = subprocess.Popen([sys.executable, str(SCRIPT), "--experiments", str(EXPERIMENTS), "--out", str(out),
+                                 "--only", "exp1,exp2", "--launch", str(FIXTURE), "--launch-arg", "hang:=true"],
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        seen = []
+        deadline = time.monotonic() + 120
+        for line in proc.stdout:
+            seen.append(line)
+            if line.rstrip().endswith("DONE") or time.monotonic() > deadline:
+                break
+        proc.send_signal(signal.SIGINT)
+        rest, _ = proc.communicate(timeout=60)
+        assert proc.returncode == 130, "".join(seen) + rest
+        assert "interrupted" in rest and (out / "metrics.csv").is_file() and "[2/2]" not in rest
+        left = subprocess.run(["pgrep", "-f", str(out)], capture_output=True, text=True).stdout.split()
+        assert [p for p in left if int(p) != os.getpid()] == []
