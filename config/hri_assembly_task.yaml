@@ -46,6 +46,7 @@ evaluation:
   duration:
     still_velocity: 0.005          # [rad/s] all joints below this = still (thesis 6.3)
     moving_average_samples: 7      # [samples] trailing moving average of dq before the test (thesis 6.3), at the 1 kHz control rate
+    control_period: 0.001          # [s] the rate the thesis logged at (6.1); telemetry much slower than this gets a note
     onset_velocity: 0.005          # [rad/s] "first non-zero motion": any joint's averaged |dq| reaches this; the
                                    #   measured velocity is never exactly zero (sensor noise, tremor), so the same
                                    #   threshold as "still" separates motion from noise

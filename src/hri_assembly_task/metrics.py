@@ -48,6 +48,8 @@ class MetricParams:
     still_velocity [rad/s]: all joints below it = still (thesis 6.3: 0.005 rad/s);
     moving_average_samples: the trailing moving average applied to dq before the test (thesis: 7);
     onset_velocity [rad/s]: "first non-zero motion" = any joint's averaged |dq| reaches it;
+    control_period [s]: the sample period the thesis logged at; slower telemetry is noted, since the
+    moving average then spans more time;
     window_end_states: entering one of them ends the evaluated window;
     success_state, required_states, failure_states: what a successful run looks like;
     profile_symmetry_order: equivalent rotations of the robot-held profile about its own x axis.
@@ -56,6 +58,7 @@ class MetricParams:
     still_velocity: float = 0.005
     moving_average_samples: int = 7
     onset_velocity: float = 0.005
+    control_period: float = 0.001
     window_end_states: tuple[str, ...] = ("RELEASE", "RETREAT", "DONE")
     success_state: str = "DONE"
     required_states: tuple[str, ...] = ("ASSEMBLY",)
@@ -71,6 +74,7 @@ class MetricParams:
             still_velocity=float(d["still_velocity"]),
             moving_average_samples=int(d["moving_average_samples"]),
             onset_velocity=float(d["onset_velocity"]),
+            control_period=float(d["control_period"]),
             window_end_states=tuple(ev["window_end_states"]),
             success_state=str(ev["success_state"]),
             required_states=tuple(ev["required_states"]),
@@ -229,7 +233,10 @@ def tau_rms_mean(tau: Any) -> float:
 
     Our reading of the thesis: it quotes J2 alone at 35-46 Nm and the mean over joints at
     10.5-12.3 Nm, so tau_RMS is per joint and the table gives its mean over the joints (not the RMS
-    of the torque vector's norm, which would exceed J2's value).
+    of the torque vector's norm, which would exceed J2's value). Those magnitudes are those of a
+    torque that carries gravity (a gravity-free impedance torque with the thesis' 0.0066 rad
+    tracking error is a few Nm); :func:`compute_metrics` gives it for the commanded (gravity-free)
+    torque, as the thesis names it, and for the measured tau_J (gravity included).
     """
     return float(np.mean(tau_rms_per_joint(tau)))
 
@@ -444,9 +451,13 @@ class RunSignals:
         if len(self.fext_t) != len(self.fext):
             raise MetricsError("fext_t and fext differ in length")
 
+    def status_usable(self) -> bool:
+        """The status topic was logged and its stamps overlap the telemetry's (the same clock)."""
+        return bool(len(self.status_state)) and self.status_t[0] <= self.t[-1] and self.status_t[-1] >= self.t[0]
+
     def transitions(self) -> list[tuple[float, str]]:
-        """State changes: from the status topic (TaskInfo) when logged, else from Data's state."""
-        if len(self.status_state):
+        """State changes: from the status topic (TaskInfo) when usable, else from Data's state."""
+        if self.status_usable():
             return state_changes(self.status_t, self.status_state)
         return state_changes(self.t, self.state)
 
@@ -531,6 +542,13 @@ def compute_metrics(
     """
     p = params or MetricParams()
     notes = [f"topic {m} missing from the bag" for m in sig.missing]
+    if len(sig.t) > 1:
+        dt = float(np.median(np.diff(sig.t)))
+        if dt > 1.5 * p.control_period:
+            notes.append(f"telemetry every {1000 * dt:.1f} ms, not every {1000 * p.control_period:.1f} ms: the "
+                         f"{p.moving_average_samples}-sample moving average spans {1000 * dt * p.moving_average_samples:.0f} ms")
+    if len(sig.status_state) and not sig.status_usable():
+        notes.append("the status' stamps do not overlap the telemetry's (another clock?): phases from Data's state")
     trans = sig.transitions()
     success, final = task_outcome([s for _, s in trans], p)
     t_end, i_end, ended = _window_end(sig, trans, p)

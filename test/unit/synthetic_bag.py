@@ -32,9 +32,9 @@ def _point(p: Pose, xyz: np.ndarray) -> None:
 
 
 def write_bag(path: Path, sig: RunSignals, parts: tuple[str, ...] = ("data", "status", "ground_truth", "f_ext"),
-              chunk_threshold: int = 768 * 1024, close: bool = True) -> rosbag.Bag:
+              chunk_threshold: int = 768 * 1024, close: bool = True, compression: str = "none") -> rosbag.Bag:
     """Write ``sig`` as real messages into a rosbag at ``path``, the stamps shifted by T0; only ``parts``."""
-    bag = rosbag.Bag(str(path), "w", chunk_threshold=chunk_threshold)
+    bag = rosbag.Bag(str(path), "w", chunk_threshold=chunk_threshold, compression=compression)
     events = []
     if "data" in parts:
         for i, t in enumerate(sig.t):

@@ -51,6 +51,14 @@ class TestReadRun:
         np.testing.assert_allclose(got.gt_arm_force_max, sig.gt_arm_force_max)
         assert got.missing == ()
 
+    def test_compressed_bag(self, tmp_path, run):
+        """An lz4-compressed bag (rosbag record --lz4) reads back the same."""
+        path = tmp_path / "lz4.bag"
+        write_bag(path, run[0], compression="lz4")
+        got = read_run(path, TOPICS)
+        np.testing.assert_allclose(got.q_d, run[0].q_d, atol=1e-12)
+        assert got.status_state == run[0].status_state
+
     def test_metrics_from_bag_equal_metrics_from_arrays(self, full_bag, run):
         """The bag's metrics are those of the arrays written into it (duration 0.606 s, 2 mm, 1 mm alignment), times to
         the nanosecond resolution of ROS stamps."""

@@ -237,6 +237,26 @@ class TestComputeMetrics:
         assert np.isnan(m.align_err_mm) and np.isnan(m.max_contact_force_n)
         assert any("no ground truth" in n for n in m.notes)
 
+    def test_status_on_another_clock(self):
+        """Status stamps outside the telemetry's time span (a wall clock against sim time) are not used for the
+        phases: Data's state gives them, and a note says so."""
+        sig, T_asm, _ = synthetic_run()
+        sig.status_t = sig.status_t + 1.7e9
+        m = compute_metrics("clock", sig, T_asm, JointLimits.from_config())
+        assert m.t_window_end == pytest.approx(1.5) and m.success
+        assert any("another clock" in n for n in m.notes)
+
+    def test_slow_telemetry_noted(self):
+        """Telemetry every 10 ms instead of every 1 ms is noted: the 7-sample average then spans 70 ms."""
+        sig, T_asm, _ = synthetic_run()
+        k = slice(None, None, 10)
+        slow = RunSignals(**{**sig.__dict__, **{f: getattr(sig, f)[k] for f in (
+            "t", "q", "q_d", "dq", "dq_d", "tau_cmd", "tau_measured", "ee_p", "ee_p_d", "wrench")},
+            "state": sig.state[k]})
+        m = compute_metrics("slow", slow, T_asm, JointLimits.from_config())
+        assert any("every 10.0 ms" in n and "spans 70 ms" in n for n in m.notes)
+        assert not any("every" in n for n in compute_metrics("fast", sig, T_asm, JointLimits.from_config()).notes)
+
     def test_signals_validated(self):
         """RunSignals refuses arrays of mismatched length and times that go backwards."""
         sig, _, _ = synthetic_run()
