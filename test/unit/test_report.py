@@ -61,7 +61,8 @@ class TestTable:
         assert mean_sd([])[2] == 0
 
     def test_layout(self, config):
-        """Table 6.1's header and a Mean ± SD row, ours beside the thesis' for exp1 ... exp7, others apart."""
+        """Table 6.1's header and a Mean ± SD row (successful runs), ours beside the thesis' for exp1 ... exp7,
+        others apart."""
         th = ThesisTable.from_config(config)
         rows = [row("exp1", 20.0, 0.001, 0.002, 3.0), row("exp2", 22.0, 0.002, 0.003, 4.0),
                 row("exp3", 24.0, 0.003, 0.004, 5.0), row("v_L", 30.0, 0.004, 0.005, 6.0, success=False)]
@@ -73,5 +74,16 @@ class TestTable:
         assert "| Mean ± SD | 22.000 ± 2.000 | 0.00200 ± 0.00100 | 0.00300 ± 0.00100 | 4.00 ± 1.00 " \
                "| 32.485 ± 2.393 | 0.0084 ± 0.0015 | 0.0066 ± 0.0008 | 11.07 ± 0.68 |" in lines
         assert "| v_L | 30.000 | 0.00400 | 0.00500 | 6.00 |" in lines
-        assert "| Mean ± SD | 30.000 | 0.00400 | 0.00500 | 6.00 |" in lines
+        assert "| Mean ± SD | – | – | – | – |" in lines  # over successful runs only: v_L failed
         assert "3 of 4 runs succeeded; failed: v_L" in md
+        assert "| v_L | – / – / – / – / – / – / – | – / – / – / – / – / – / – | – / – / – / – / – / – / – |" in lines
+
+    def test_per_joint(self, config):
+        """The per-joint table gives each joint's RMSE [mrad] and RMS torques, J1 first."""
+        m = row("exp1", 20.0, 0.001, 0.002, 3.0)
+        m.joint_rmse_per_joint_rad = np.arange(1, 8) * 1e-3
+        m.tau_rms_per_joint_nm = np.array([1.0, 40.0, 2.0, 15.0, 1.0, 1.0, 0.5])
+        m.tau_rms_measured_per_joint_nm = np.full(7, 3.0)
+        md = table_markdown([m], ThesisTable.from_config(config))
+        assert "| exp1 | 1.00 / 2.00 / 3.00 / 4.00 / 5.00 / 6.00 / 7.00 | 1.0 / 40.0 / 2.0 / 15.0 / 1.0 / 1.0 / 0.5 " \
+               "| 3.0 / 3.0 / 3.0 / 3.0 / 3.0 / 3.0 / 3.0 |" in md.splitlines()

@@ -108,7 +108,7 @@ def _table_61(rows: Sequence[ExperimentMetrics], thesis: ThesisTable | None) -> 
         if thesis is not None:
             cells += [_fmt(f, x) for f, x in zip(THESIS_FORMAT, thesis.rows[m.name])]
         lines.append("| " + " | ".join(cells) + " |")
-    stats = [mean_sd(getattr(m, c) for m in rows) for c in TABLE_COLUMNS]
+    stats = [mean_sd(getattr(m, c) for m in rows if m.success) for c in TABLE_COLUMNS]
     cells = ["Mean ± SD"] + [_fmt_mean_sd(f, ms[0], ms[1]) for f, ms in zip(TABLE_FORMAT, stats)]
     if thesis is not None:
         cells += [_fmt_mean_sd(f, m, s) for f, (m, s) in zip(THESIS_FORMAT, thesis.mean_sd)]
@@ -120,13 +120,15 @@ def table_markdown(rows: Sequence[ExperimentMetrics], thesis: ThesisTable | None
     """table.md: Table 6.1's layout (Mean ± SD row), the thesis' values beside ours, then all metrics.
 
     Experiments named as in the thesis' table (exp1 ... exp7) are shown beside its values; the
-    others in a table of their own. Means and SDs are over the runs with a finite value.
+    others in a table of their own. Means and SDs are over the successful runs with a finite value
+    (a failed run's figures cover a different, shorter task).
     """
     out = ["# Experiment metrics", "",
            "Thesis 6.3's metrics (hri_assembly_task.metrics): duration from the first motion to all joint "
            "velocities below 0.005 rad/s after a 7-sample moving average; end-effector and joint position "
            "RMSE and τ_RMS (commanded torque, per joint, mean over the joints) from the first motion to the "
-           "end of the evaluated window (the robot lets go). Thesis values: hardware, Table 6.1.", ""]
+           "end of the evaluated window (the robot lets go). Mean ± SD over the successful runs. "
+           "Thesis values: hardware, Table 6.1.", ""]
     ours = [m for m in rows if thesis is not None and m.name in thesis.rows]
     others = [m for m in rows if m not in ours]
     if ours:
@@ -144,6 +146,13 @@ def table_markdown(rows: Sequence[ExperimentMetrics], thesis: ThesisTable | None
             f"| {_fmt('{:.2f}', m.align_err_deg)} | {_fmt('{:.1f}', m.max_contact_force_n)} | {lv} "
             f"| {_fmt('{:.2f}', m.tau_rms_measured_nm)} | {'; '.join(m.notes)} |"
         )
+    out += ["", "## Per joint (J1 / ... / J7)", "",
+            "| Exp | joint position RMSE [mrad] | τ_RMS, commanded [Nm] | τ_RMS of τ_J [Nm] |", "|---|---|---|---|"]
+    for m in rows:
+        per = [" / ".join(_fmt(f, x) for x in scale * np.asarray(v))
+               for f, scale, v in (("{:.2f}", 1000.0, m.joint_rmse_per_joint_rad), ("{:.1f}", 1.0, m.tau_rms_per_joint_nm),
+                                   ("{:.1f}", 1.0, m.tau_rms_measured_per_joint_nm))]
+        out.append(f"| {m.name} | " + " | ".join(per) + " |")
     failed = [m.name for m in rows if not m.success]
     out += ["", f"{len(rows) - len(failed)} of {len(rows)} runs succeeded" + (f"; failed: {', '.join(failed)}" if failed else "."), ""]
     return "\n".join(out)
