@@ -31,7 +31,7 @@ from .fsm import ACTIVE_STATES, COLLABORATIVE_STATES, State, next_state, progres
 from .kinematics import KinematicsSolver
 from .planning import InlinePlanner
 from .subtasks import GraspInfo, SubtaskExecutor
-from .task import ProfileGeometry, TaskSpec, TaskSpecError
+from .task import TaskSpec, TaskSpecError, profiles_from_config
 from .tracking import PoseFilter
 from .trajectory import JointTrajectory, TrajectoryError, tool_speed_scale
 
@@ -116,9 +116,7 @@ class Controller:
         self.dt = float(c["dt"])
         self.limits = JointLimits.from_config(config)
         self.kin = kinematics or KinematicsSolver(config=config)
-        prof = config["profiles"]
-        self.robot_geom = ProfileGeometry(prof["robot"]["length"], prof["robot"]["width"], prof["robot"]["height"])
-        self.human_geom = ProfileGeometry(prof["human"]["length"], prof["human"]["width"], prof["human"]["height"])
+        self.robot_geom, self.human_geom = profiles_from_config(config)
         self.executor = SubtaskExecutor(self.kin, config, self.robot_geom, self.human_geom)
         self.traj = JointTrajectory.from_config(config, self.limits, self.dt)
         self.tool_speed_near_person = float(config["trajectory"]["tool_speed_near_person"])

@@ -80,6 +80,15 @@ class ProfileGeometry:
     height: float = 0.02
 
 
+def profiles_from_config(cfg: Mapping[str, Any]) -> tuple[ProfileGeometry, ProfileGeometry]:
+    """(robot-held, human-held) profile geometry from the configuration's ``profiles`` [m]."""
+    prof = cfg["profiles"]
+    return tuple(  # type: ignore[return-value]
+        ProfileGeometry(float(prof[k]["length"]), float(prof[k]["width"]), float(prof[k]["height"]))
+        for k in ("robot", "human")
+    )
+
+
 def pose_from_dict(d: Mapping[str, Any], where: str) -> pin.SE3:
     """``{position: [x, y, z], quaternion: [w, x, y, z]}`` as an SE3; TaskSpecError naming ``where``."""
     if not isinstance(d, Mapping):

@@ -2,8 +2,9 @@
 
 import numpy as np
 import pinocchio as pin
+import pytest
 
-from hri_assembly_task.alignment import alignment_error, assembled_robot_profile_pose
+from hri_assembly_task.alignment import alignment_error, assembled_relative_pose, assembled_robot_profile_pose
 from hri_assembly_task.task import ProfileGeometry, TaskSpec
 
 ROBOT, HUMAN = ProfileGeometry(0.33), ProfileGeometry(0.35)
@@ -34,8 +35,55 @@ def test_error_is_zero_at_the_target_and_symmetric():
     want = assembled_robot_profile_pose(H, spec, ROBOT, HUMAN)
     for k in range(4):
         turned = pin.SE3(want.rotation @ pin.exp3(np.array([k * np.pi / 2, 0, 0])), want.translation)
-        pos, ang = alignment_error(H, turned, spec, ROBOT, HUMAN)
-        assert pos < 1e-12 and ang < 1e-7
+        mm, deg = alignment_error(H, turned, spec, ROBOT, HUMAN)
+        assert mm < 1e-9 and deg < 1e-5
     moved = pin.SE3(want.rotation @ pin.exp3(np.array([0, 0, np.radians(1.0)])), want.translation + [0, 0.002, 0])
-    pos, ang = alignment_error(H, moved, spec, ROBOT, HUMAN)
-    assert abs(pos - 0.002) < 1e-12 and abs(np.degrees(ang) - 1.0) < 1e-9
+    mm, deg = alignment_error(H, moved, spec, ROBOT, HUMAN)
+    assert abs(mm - 2.0) < 1e-9 and abs(deg - 1.0) < 1e-6
+
+
+def test_subtask_executor_agrees(solver, config):
+    """SubtaskExecutor's assembled pose for every grasp sign, assignment and approach is this one up to
+    a quarter turn about the robot profile's axis."""
+    from hri_assembly_task.subtasks import GraspInfo, SubtaskExecutor
+
+    ex = SubtaskExecutor(solver, config, ROBOT, HUMAN)
+    for assignment in ("HumV_RobH", "HumH_RobV"):
+        for task, t in (("L", 0.0), ("T", 30.0)):
+            spec = TaskSpec(task=task, t_percentage=t, assignment=assignment)
+            for sign in (1, -1):
+                grasp = GraspInfo(ex.position_grasp(spec), sign)
+                for approach in ex.approaches(spec):
+                    rel = ex.assembled_relative_pose(grasp, spec, approach)
+                    mm, deg = alignment_error(H, H * rel, spec, ROBOT, HUMAN)
+                    assert mm < 1e-9 and deg < 1e-5, (assignment, task, sign, approach)
+
+
+
+class TestAssembledPose:
+    """The relative pose itself, against Eq. 5.3 and Algorithm 7."""
+
+    geo = (ProfileGeometry(0.33), ProfileGeometry(0.35))
+
+    def test_l_robot_horizontal_is_eq_5_3(self):
+        """L, HumV_RobH: the grasp (x_g along x_r) lands where Eq. 5.3 puts the end-effector:
+        p_h + (x_r/2 - x_g + z_h/2) z_h + (x_h/2 - z_r/2) x_h, with x_ee = -z_h and z_ee = x_h (Algorithm 7)."""
+        T = assembled_relative_pose(TaskSpec("L"), *self.geo)
+        x_g = -0.075
+        grasp = T * pin.SE3(np.diag([1.0, -1.0, -1.0]), np.array([x_g, 0.0, 0.0]))
+        np.testing.assert_allclose(grasp.translation, [0.35 / 2 - 0.02 / 2, 0.0, 0.33 / 2 - x_g + 0.02 / 2], atol=1e-12)
+        np.testing.assert_allclose(grasp.rotation[:, 0], [0, 0, -1], atol=1e-12)
+        np.testing.assert_allclose(grasp.rotation[:, 2], [1, 0, 0], atol=1e-12)
+
+    def test_t_position(self):
+        """A T at 0 % meets the middle of the person's profile, at 50 % halfway to where the L meets it."""
+        l_x = assembled_relative_pose(TaskSpec("L"), *self.geo).translation[0]
+        assert assembled_relative_pose(TaskSpec("T", 0), *self.geo).translation[0] == pytest.approx(0.0)
+        assert assembled_relative_pose(TaskSpec("T", 50), *self.geo).translation[0] == pytest.approx(l_x / 2)
+
+    def test_robot_vertical(self):
+        """HumH_RobV: the robot's profile stands on z_h with its free end down (x_r = -z_h), a proper rotation."""
+        T = assembled_relative_pose(TaskSpec("L", assignment="HumH_RobV"), *self.geo)
+        np.testing.assert_allclose(T.rotation[:, 0], [0, 0, -1])
+        assert np.linalg.det(T.rotation) == pytest.approx(1.0)
+        assert T.translation[2] == pytest.approx(0.33 / 2 + 0.01)

@@ -36,10 +36,10 @@ def check_limits(loop, limits):
 def assemble(loop, spec, limits, timeout=30.0):
     assert loop.run_until("ASSEMBLY", timeout), (loop.states, loop.controller.alert)
     loop.run_for(1.0)
-    pos, ang = alignment_error(loop.human_profile, loop.robot_profile, spec, ROBOT, HUMAN)
-    assert pos < 0.002 and np.degrees(ang) < 1.0, (pos, np.degrees(ang))
+    mm, deg = alignment_error(loop.human_profile, loop.robot_profile, spec, ROBOT, HUMAN)
+    assert mm < 2.0 and deg < 1.0, (mm, deg)
     check_limits(loop, limits)
-    return pos, ang
+    return mm, deg
 
 
 class TestTask:
@@ -79,8 +79,8 @@ class TestTask:
         loop.run_for(3.0)
         assert c.segment_events - events0 > 50  # retargeted on many frames, not once a second
         moved = loop.human_motion(loop.t, base)
-        pos, ang = alignment_error(moved, loop.robot_profile, spec, ROBOT, HUMAN)
-        assert pos < 0.002 and np.degrees(ang) < 1.0
+        mm, deg = alignment_error(moved, loop.robot_profile, spec, ROBOT, HUMAN)
+        assert mm < 2.0 and deg < 1.0
         q_d = np.array(loop.log["q_d"][start:])
         ddq = np.diff(q_d, 2, axis=0) / 1e-6
         assert np.max(np.abs(ddq)) < 0.3 * JointLimits.from_config(config).ddq_max.max()

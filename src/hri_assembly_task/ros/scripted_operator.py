@@ -26,7 +26,7 @@ from hri_assembly_task.msg import Data, SimGroundTruth, TaskInfo
 
 from ..alignment import alignment_error
 from ..metrics import motion_window
-from ..task import ProfileGeometry, TaskSpec, find_scenario
+from ..task import TaskSpec, find_scenario, profiles_from_config
 from .convert import fill_task_info, pose_to_se3
 from .params import node_config
 
@@ -44,9 +44,7 @@ class ScriptedOperator:
         self.contact_distance = float(op["contact_distance"])
         self.give_up_after = float(op["assembly_give_up"])
         self.success_mm, self.success_deg = float(op["success_align_mm"]), float(op["success_align_deg"])
-        prof = cfg["profiles"]
-        self.robot = ProfileGeometry(prof["robot"]["length"], prof["robot"]["width"], prof["robot"]["height"])
-        self.human = ProfileGeometry(prof["human"]["length"], prof["human"]["width"], prof["human"]["height"])
+        self.robot, self.human = profiles_from_config(cfg)
         self.still = float(cfg["evaluation"]["duration"]["still_velocity"])
         self.samples = int(cfg["evaluation"]["duration"]["moving_average_samples"])
 
@@ -95,9 +93,8 @@ class ScriptedOperator:
             gt = self.gt
         if gt is None:
             return math.nan, math.nan
-        pos, ang = alignment_error(pose_to_se3(gt.human_profile), pose_to_se3(gt.robot_profile), self.spec,
-                                   self.robot, self.human)
-        return 1000.0 * pos, math.degrees(ang)
+        return alignment_error(pose_to_se3(gt.human_profile), pose_to_se3(gt.robot_profile), self.spec,
+                               self.robot, self.human)
 
     def _in_contact(self) -> bool:
         with self._lock:
