@@ -25,7 +25,7 @@ import rospy
 from hri_assembly_task.msg import Data, SimGroundTruth, TaskInfo
 
 from ..alignment import alignment_error
-from ..metrics import motion_window
+from ..metrics import motion_window, moving_average
 from ..task import TaskSpec, find_scenario, profiles_from_config
 from .convert import fill_task_info, pose_to_se3
 from .params import node_config
@@ -83,9 +83,8 @@ class ScriptedOperator:
             n = int(seconds / 0.001) + self.samples
             if len(self.dq) < n:
                 return False
-            recent = np.abs(np.array(self.dq[-n:]))
-        ma = np.convolve(np.ones(self.samples) / self.samples, np.ones(1))  # kernel of the trailing average
-        v = np.max(np.array([np.convolve(recent[:, j], ma, mode="valid") for j in range(7)]), axis=0)
+            recent = np.array(self.dq[-n:])
+        v = np.max(np.abs(moving_average(recent, self.samples)[self.samples:]), axis=1)
         return bool(np.all(v < self.still))
 
     def _alignment(self) -> tuple[float, float]:
