@@ -40,3 +40,40 @@ kinematics:
     restarts: 12                    # extra attempts from random postures when the seed fails [-]
     restart_seed: 0                 # RNG seed of those postures, so IK is deterministic
     limit_margin: 0.0               # keep this far inside the position limits [rad]
+
+gui:
+  # The operator panel, scripts/GUI.py (thesis 3.1, Figure 3.2). Topic names as in
+  # docs/interfaces.md; each can be overridden by the node's private parameter of the same name.
+  task_command_topic: /hri_assembly_task/task_command
+  task_status_topic: /hri_assembly_task/task_status
+  gripper_command_topic: /gripper_node/command
+  gripper_feedback_topic: /gripper_node/feedback
+  # The controller publishes its status at 10 Hz or more (docs/interfaces.md): 1 s without one is
+  # ten missed messages, and the panel then shows "controller not running" (wall clock).
+  status_timeout_s: 1.0         # [s]
+  poll_period_s: 0.05           # [s] how often the Tk loop takes in ROS messages and rechecks the timeout
+  max_alert_lines: 500          # [-] lines the "Human alerts" log keeps
+
+scene_markers:
+  # The profiles and the state text in RViz, scripts/scene_markers (thesis 5.1.1, Figure 5.2).
+  # Topic names as in docs/interfaces.md; each entry can be overridden by the node's private
+  # parameter of the same name. Published: <markers_topic>/tracked, /ground_truth and /state.
+  robot_profile_topic: /mocap_node/robot_profile/pose
+  human_profile_topic: /mocap_node/human_profile/pose
+  ground_truth_topic: /franka_sim/ground_truth
+  task_status_topic: /hri_assembly_task/task_status
+  markers_topic: /hri_assembly_task/scene_markers
+  profiles:
+    robot_profile: {length: 0.33}     # [m] thesis 5.1.1
+    human_profile: {length: 0.35}     # [m] thesis 5.1.1
+  profile_width: 0.02                 # [m] "Profile 5 20x20", thesis 5.1.1
+  marker_base_size: [0.03, 0.05, 0.05]  # [m] along x, y, z of the profile: the marker plate at its -x end (drawn, not measured)
+  rate_hz: 20.0                       # [Hz] marker publication (wall clock); mocap itself comes at 250 Hz
+  # Mocap publishes at 250 Hz and skips occluded frames (about 1 in 8 in a field setup, reference.md):
+  # 0.5 s without a pose is a body lost, not a missed frame.
+  stale_after_s: 0.5                  # [s] then the body is drawn grey
+  remove_after_s: 5.0                 # [s] then it is removed
+  status_timeout_s: 1.0               # [s] as gui.status_timeout_s
+  text_position: [0.0, 0.0, 1.15]     # [m] in panda_link0, above the robot
+  text_height: 0.045                  # [m] of a capital letter
+  text_width: 48                      # [-] characters per line of the alert

@@ -1,0 +1,117 @@
+"""RViz scene markers: profile boxes at their poses, marker bases, staleness, the state text."""
+
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from hri_assembly_task.config import load_config
+from hri_assembly_task.scene import (
+    GROUND_TRUTH, STALE_COLOUR, TRACKED, InvalidPose, Pose, SceneConfig, SceneModel,
+)
+
+
+@pytest.fixture()
+def scene(config):
+    return SceneModel(SceneConfig.from_config(config["scene_markers"]))
+
+
+def pin_pose(T: pin.SE3) -> Pose:
+    q = pin.Quaternion(T.rotation)
+    return Pose.checked(T.translation, (q.x, q.y, q.z, q.w))
+
+
+def random_se3(rng: np.random.Generator) -> pin.SE3:
+    return pin.SE3(pin.Quaternion(*rng.normal(size=4)).normalized().toRotationMatrix(), rng.uniform(-1, 1, 3))
+
+
+class TestPose:
+    def test_compose_equals_se3_product(self):
+        """Pose.compose is the SE3 product (checked against Pinocchio on 50 random pairs, 1e-12)."""
+        rng = np.random.default_rng(3)
+        for _ in range(50):
+            A, B = random_se3(rng), random_se3(rng)
+            C = pin_pose(A).compose(pin_pose(B))
+            np.testing.assert_allclose(C.position, (A * B).translation, atol=1e-12)
+            np.testing.assert_allclose(C.rotation(), (A * B).rotation, atol=1e-12)
+
+    @pytest.mark.parametrize("p,q", [((0, 0, float("nan")), (0, 0, 0, 1)), ((0, 0, 0), (0, 0, 0, 0)),
+                                     ((0, 0, 0), (0, 0, 0, 2)), ((0, 0, 0), (0, 0, float("inf"), 1))])
+    def test_invalid_refused(self, p, q):
+        """NaN / inf and non-unit quaternions raise InvalidPose."""
+        with pytest.raises(InvalidPose):
+            Pose.checked(p, q)
+
+
+class TestProfiles:
+    def test_box_and_base_at_the_pose(self, scene, config):
+        """The box is centred on the profile frame, 330 x 20 x 20 mm along its x; the marker base sits
+        inside the -x end, whatever the orientation."""
+        T = pin.SE3(pin.rpy.rpyToMatrix(0.3, -0.7, 1.2), np.array([0.4, -0.2, 0.1]))
+        scene.update_body(TRACKED, "robot_profile", pin_pose(T), now=0.0)
+        box, base = scene.body_markers(TRACKED, now=0.1)
+        assert (box.ns, box.id, box.kind, base.id) == (TRACKED, 0, "cube", 1)
+        np.testing.assert_allclose(box.pose.position, T.translation, atol=1e-12)
+        np.testing.assert_allclose(box.pose.rotation(), T.rotation, atol=1e-12)
+        np.testing.assert_allclose(box.scale, (0.33, 0.02, 0.02))
+        bx = config["scene_markers"]["marker_base_size"][0]
+        np.testing.assert_allclose(base.pose.position, T.act(np.array([-0.165 + bx / 2, 0.0, 0.0])), atol=1e-12)
+
+    def test_human_profile_length_and_ids(self, scene):
+        """The person's profile is 350 mm long and uses ids 2 (box) and 3 (base)."""
+        scene.update_body(GROUND_TRUTH, "human_profile", Pose((0.6, 0.0, 0.3)), now=0.0)
+        box, base = scene.body_markers(GROUND_TRUTH, now=0.0)
+        assert (box.id, base.id, box.ns) == (2, 3, GROUND_TRUTH)
+        assert box.scale[0] == pytest.approx(0.35)
+        assert box.rgba[3] < 1.0  # ground truth is see-through
+
+    def test_stale_greyed_then_removed(self, scene, config):
+        """A body not seen for stale_after_s is grey at its last pose; after remove_after_s deleted."""
+        cfg = config["scene_markers"]
+        scene.update_body(TRACKED, "human_profile", Pose((0.6, 0.0, 0.3)), now=10.0)
+        fresh, _ = scene.body_markers(TRACKED, now=10.0 + 0.9 * cfg["stale_after_s"])
+        assert fresh.rgba != STALE_COLOUR
+        stale, _ = scene.body_markers(TRACKED, now=10.0 + 1.1 * cfg["stale_after_s"])
+        assert stale.rgba == STALE_COLOUR and stale.pose.position == (0.6, 0.0, 0.3)
+        gone = scene.body_markers(TRACKED, now=10.0 + 1.1 * cfg["remove_after_s"])
+        assert [(m.kind, m.id) for m in gone] == [("delete", 2), ("delete", 3)]
+
+    def test_unseen_bodies_absent(self, scene):
+        """A body never seen yields no marker (nothing invented)."""
+        assert scene.body_markers(TRACKED, now=0.0) == []
+
+
+class TestStateText:
+    def test_state_step_mode_alert(self, scene):
+        """The text holds the state with its step, the mode and the alert, coloured by level."""
+        scene.update_status("ALIGNMENT", 6, 9, "Hold your profile still: the robot brings its profile into contact.", 2,
+                            "power_and_force_limiting", now=0.0)
+        m = scene.state_marker(now=0.5)
+        lines = m.text.split("\n")
+        assert lines[0] == "ALIGNMENT  (step 6 of 9)"
+        assert lines[1] == "mode: power and force limiting (PFL)"
+        assert " ".join(lines[2:]).startswith("Hold your profile still")
+        assert max(len(line) for line in lines[2:]) <= 48
+        assert m.rgba[:3] == (1.0, 0.65, 0.1)
+
+    def test_not_running(self, scene, config):
+        """Without a status for status_timeout_s the text says the controller is not running."""
+        assert scene.state_text(now=0.0) == "controller not running"
+        scene.update_status("IDLE", 0, 0, "", 0, "none", now=1.0)
+        assert scene.state_text(now=1.5) == "IDLE\nmode: none"
+        assert scene.state_text(now=1.0 + 1.01 * config["scene_markers"]["status_timeout_s"]) == "controller not running"
+
+
+@pytest.mark.parametrize("key,value,match", [("stale_after_s", -1.0, "stale_after_s"), ("remove_after_s", 0.1, "remove_after_s"),
+                                             ("profile_width", float("nan"), "profile_width")])
+def test_bad_config(config, key, value, match):
+    """Invalid scene_markers entries are refused with the entry named."""
+    section = {**config["scene_markers"], key: value}
+    with pytest.raises(ValueError, match=match):
+        SceneConfig.from_config(section)
+
+
+def test_config_lengths_are_the_thesis():
+    """The profile lengths are the thesis' 330 mm (robot) and 350 mm (person), 20 mm wide (5.1.1)."""
+    c = SceneConfig.from_config(load_config()["scene_markers"])
+    assert (c.lengths["robot_profile"], c.lengths["human_profile"], c.width) == (0.33, 0.35, 0.02)
