@@ -74,6 +74,6 @@ scene_markers:
   stale_after_s: 0.5                  # [s] then the body is drawn grey
   remove_after_s: 5.0                 # [s] then it is removed
   status_timeout_s: 1.0               # [s] as gui.status_timeout_s
-  text_position: [0.0, 0.0, 1.15]     # [m] in panda_link0, above the robot
+  text_position: [0.0, 0.0, 0.95]     # [m] in panda_link0, above the robot
   text_height: 0.045                  # [m] of a capital letter
   text_width: 48                      # [-] characters per line of the alert
