@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import subprocess
 import sys
 import threading
 import tkinter as tk
@@ -160,6 +161,8 @@ class TestOperatorGui(unittest.TestCase):
             p.command_buttons["start"].invoke()
             self.pump()
             self.assertIn(f"Start refused: T position: '{text}'", p.alert_text())
+            # Give a wrongly published command half a second to arrive: none may.
+            wait_for(lambda: len(self.commands) > before, 0.5, self.pump)
             self.assertEqual(len(self.commands), before)
         self.set_t("35")
         self.assertEqual(p.input_message.cget("text"), "")
@@ -239,16 +242,25 @@ class TestOperatorGui(unittest.TestCase):
         self.wait(lambda: p.gripper_feedback.cget("text") == "feedback: grasp_reached", "the gripper feedback")
 
     def test_08_controller_lost_and_back(self) -> None:
-        """Status stops: "controller not running" and commands off; status again: it recovers."""
+        """Status stops: "controller not running" and commands off; a new controller process (another
+        node publishing the status) is picked up and the panel recovers."""
         self.controller.set(state="IDLE", alert="Select the task and press Start.", alert_level=1)
         self.wait_state("IDLE")
         self.controller.stop()
         self.wait_state("controller not running")
         self.assertFalse(any(is_enabled(b) for b in self.panel.command_buttons.values()))
-        self.controller.start()
-        self.wait_state("IDLE")
-        self.wait(lambda: "controller running again" in self.panel.alert_text(), "the recovery line")
-        self.assertTrue(is_enabled(self.panel.command_buttons["start"]))
+        restarted = subprocess.Popen(
+            ["rostopic", "pub", "-r", "10", "/hri_assembly_task/task_status", "hri_assembly_task/TaskInfo",
+             "{state: DONE, alert: 'restarted controller', alert_level: 1}", "__name:=restarted_controller"],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            self.wait_state("DONE")
+            self.wait(lambda: "restarted controller" in self.panel.alert_text(), "the new controller's alert")
+            self.assertIn("controller running again", self.panel.alert_text())
+            self.assertTrue(is_enabled(self.panel.command_buttons["start"]))
+        finally:
+            restarted.terminate()
+            restarted.wait(timeout=20)
 
 
 if __name__ == "__main__":
