@@ -31,7 +31,7 @@ from .fsm import ACTIVE_STATES, COLLABORATIVE_STATES, State, next_state, progres
 from .kinematics import KinematicsSolver
 from .planning import InlinePlanner
 from .subtasks import GraspInfo, SubtaskExecutor
-from .task import TaskSpec, TaskSpecError, profiles_from_config
+from .task import TaskSpec, TaskSpecError, presentation_instruction, profiles_from_config
 from .tracking import PoseFilter
 from .trajectory import JointTrajectory, TrajectoryError, tool_speed_scale
 
@@ -243,7 +243,7 @@ class Controller:
     def _state_alert(self, state: State) -> str:
         spec = self.spec
         if state is State.APPROACH and spec is not None:
-            return "The robot goes to pick its profile. " + self.executor.human_instruction(spec)
+            return "The robot goes to pick its profile. " + presentation_instruction(spec)
         return {
             State.GRASP: "Grasping the profile.",
             State.LIFT: "Lifting the profile: get ready to present yours.",

@@ -71,6 +71,30 @@ class TaskSpec:
         return 100.0 if self.task == "L" else float(self.t_percentage)
 
 
+def presentation_instruction(spec: TaskSpec) -> str:
+    """How the operator should present their profile (the GUI's "Human Alerts", thesis 3.1, 5.2).
+
+    Robot holds the horizontal profile: the person's stands upright, marker base on top, a face
+    toward the robot (docs/interfaces.md). Robot holds the vertical one: the person's lies
+    horizontal, top face up; a right-handed operator keeps the sensor (marker) end on the right
+    and the robot comes to the left end, mirrored for the left hand (Algorithm 6's text).
+    """
+    t = spec.effective_t_percentage()
+    if not spec.robot_holds_vertical:
+        where = "its bottom end" if spec.task == "L" else f"{t:.0f} % of the way from its middle to its bottom end"
+        return (
+            "Hold your profile upright, marker base on top, one flat face toward the robot. "
+            f"The robot brings its horizontal profile against that face at {where}."
+        )
+    sensor, free = ("right", "left") if spec.hand == "right" else ("left", "right")
+    where = f"its {free} end" if spec.task == "L" else f"{t:.0f} % of the way from its middle to its {free} end"
+    stand = {"front": "in front of the table", "side": "at the side of the table", "angle": "at the table's corner"}[spec.table_side]
+    return (
+        f"Standing {stand}, hold your profile horizontally, flat face up, marker base (sensor end) on your {sensor}. "
+        f"The robot brings its vertical profile down onto the top face at {where}, for your {spec.hand} hand to screw."
+    )
+
+
 @dataclass(frozen=True)
 class ProfileGeometry:
     """An aluminium "Profile 5 20x20" extrusion (thesis 5.1.1) [m]; length along its x axis."""

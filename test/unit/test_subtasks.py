@@ -348,20 +348,3 @@ class TestInit:
         """Pinning an approach the assignment does not have is a SubtaskError."""
         with pytest.raises(SubtaskError):
             ex.init_align_object(HUMAN_DEFAULT, GraspInfo(-0.075, 1), TaskSpec(), ready_pose, approach="from_y_r")
-
-
-class TestInstruction:
-    def test_robot_horizontal(self, ex):
-        """HumV_RobH: upright, marker base on top, a face toward the robot, contact at the bottom end."""
-        msg = ex.human_instruction(TaskSpec())
-        assert "upright" in msg and "marker base on top" in msg and "bottom end" in msg
-
-    @pytest.mark.parametrize("hand,sensor,free", [("right", "right", "left"), ("left", "left", "right")])
-    def test_robot_vertical(self, ex, hand, sensor, free):
-        """HumH_RobV: the sensor end on the dominant hand's side, the robot at the other end (Algorithm 6's text)."""
-        msg = ex.human_instruction(TaskSpec(assignment="HumH_RobV", hand=hand))
-        assert f"sensor end) on your {sensor}" in msg and f"its {free} end" in msg
-
-    def test_t_percentage_named(self, ex):
-        """A T names its position: 40 % of the way from the middle."""
-        assert "40 % of the way from its middle" in ex.human_instruction(TaskSpec("T", 40.0))

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from hri_assembly_task.task import TaskSpec, TaskSpecError, load_scenarios, pose_from_dict, pose_to_dict, scenario_from_dict
+from hri_assembly_task.task import TaskSpec, presentation_instruction, TaskSpecError, load_scenarios, pose_from_dict, pose_to_dict, scenario_from_dict
 
 GOOD = {
     "name": "x",
@@ -68,3 +68,20 @@ class TestScenarioFiles:
     def test_missing_name(self):
         with pytest.raises(TaskSpecError, match=r"experiments\[0\]\.name"):
             scenario_from_dict({k: v for k, v in GOOD.items() if k != "name"})
+
+
+class TestInstruction:
+    def test_robot_horizontal(self):
+        """HumV_RobH: upright, marker base on top, a face toward the robot, contact at the bottom end."""
+        msg = presentation_instruction(TaskSpec())
+        assert "upright" in msg and "marker base on top" in msg and "bottom end" in msg
+
+    @pytest.mark.parametrize("hand,sensor,free", [("right", "right", "left"), ("left", "left", "right")])
+    def test_robot_vertical(self, hand, sensor, free):
+        """HumH_RobV: the sensor end on the dominant hand's side, the robot at the other end (Algorithm 6's text)."""
+        msg = presentation_instruction(TaskSpec(assignment="HumH_RobV", hand=hand))
+        assert f"sensor end) on your {sensor}" in msg and f"its {free} end" in msg
+
+    def test_t_percentage_named(self):
+        """A T names its position: 40 % of the way from the middle."""
+        assert "40 % of the way from its middle" in presentation_instruction(TaskSpec("T", 40.0))
