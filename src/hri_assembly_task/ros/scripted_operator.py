@@ -18,6 +18,8 @@ import math
 import sys
 import threading
 import time
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import rospy
@@ -29,6 +31,21 @@ from ..metrics import motion_window, moving_average
 from ..task import TaskSpec, find_scenario, profiles_from_config
 from .convert import fill_task_info, pose_to_se3
 from .params import node_config
+
+
+@dataclass(frozen=True)
+class Result:
+    """How an unattended run ended."""
+
+    success: bool
+    duration_s: float
+    align_err_mm: float
+    align_err_deg: float
+    states: tuple[str, ...]
+
+    def line(self) -> str:
+        return (f"RESULT success={'true' if self.success else 'false'} duration_s={self.duration_s:.3f} "
+                f"align_err_mm={self.align_err_mm:.3f} align_err_deg={self.align_err_deg:.3f}")
 
 
 class ScriptedOperator:
@@ -111,16 +128,17 @@ class ScriptedOperator:
         w = motion_window(t, dq, self.still, self.samples, self.still, i_end=max(i_end, 0))
         return w.duration
 
-    def run(self) -> int:
+    def run(self) -> Result:
         print(f"scripted operator: task {self.spec.task}, {self.spec.assignment}, hand {self.spec.hand}, "
               f"table side {self.spec.table_side}, T at {self.spec.t_percentage:g} %", flush=True)
         wall0 = time.monotonic()
         while self.status is None and not rospy.is_shutdown():
             if time.monotonic() - wall0 > 120.0:
                 print("scripted operator: no status from the controller within 120 s", flush=True)
-                return self._result(False, math.nan, math.nan, math.nan)
+                return self._result(False, math.nan, math.nan, math.nan, ())
             time.sleep(0.05)
         started_at, last_state, assembly_t0, done_sent_t = None, None, None, None
+        states: list[str] = []
         align = (math.nan, math.nan)
         duration = math.nan
         last_start = -1e9
@@ -133,6 +151,7 @@ class ScriptedOperator:
                 step = f" (step {st.step}/{st.steps})" if st is not None and st.steps else ""
                 print(f"[{now:8.3f} s] {state}{step}: {st.alert if st is not None else ''}", flush=True)
                 last_state = state
+                states.append(state)
             if started_at is None:
                 if state in ("IDLE", "DONE") and now - last_start > 1.0:
                     self._send(TaskInfo.CMD_START)
@@ -151,24 +170,23 @@ class ScriptedOperator:
                     self._send(TaskInfo.CMD_ASSEMBLY_DONE)
             elif state == "DONE" and done_sent_t is not None:
                 ok = align[0] <= self.success_mm and align[1] <= self.success_deg
-                return self._result(ok, duration, *align)
+                return self._result(ok, duration, *align, states)
             elif state == "ERROR":
-                return self._result(False, duration, *self._alignment())
+                return self._result(False, duration, *self._alignment(), states)
             if started_at is not None and now - started_at > self.timeout:
                 print(f"scripted operator: timeout after {self.timeout:g} s of sim time in {state}", flush=True)
-                return self._result(False, duration, *self._alignment())
+                return self._result(False, duration, *self._alignment(), states)
             time.sleep(0.02)
-        return self._result(False, duration, *align)
+        return self._result(False, duration, *align, states)
 
     @staticmethod
-    def _result(success: bool, duration: float, mm: float, deg: float) -> int:
-        print(f"RESULT success={'true' if success else 'false'} duration_s={duration:.3f} "
-              f"align_err_mm={mm:.3f} align_err_deg={deg:.3f}", flush=True)
-        return 0 if success else 1
+    def _result(success: bool, duration: float, mm: float, deg: float, states: Any) -> Result:
+        return Result(success, duration, mm, deg, tuple(states))
 
 
 def main() -> None:
     rospy.init_node("scripted_operator")
-    code = ScriptedOperator().run()
+    result = ScriptedOperator().run()
+    print(result.line(), flush=True)
     rospy.signal_shutdown("scripted operator finished")
-    sys.exit(code)
+    sys.exit(0 if result.success else 1)
