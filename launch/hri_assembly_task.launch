@@ -25,7 +25,7 @@
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="viewer" value="$(arg viewer)"/>
-    <arg name="load_config" value="false"/>
+    <arg name="config" value="$(arg config)"/>
   </include>
 
   <node pkg="hri_assembly_task" type="controller_node" name="controller" output="screen" required="true">

@@ -126,6 +126,7 @@ class Controller:
         self.deterministic = deterministic
         self.delay_ticks = int(c["planning_delay_ticks"])
         self.mocap_max_age = float(c["mocap_max_age"])
+        self.mocap_wait = float(c["mocap_wait"])
         self.gripper_timeout = float(c["gripper_timeout"])
         self.align_pos_tol = float(c["alignment"]["position_tolerance"])
         self.align_rot_tol = float(c["alignment"]["rotation_tolerance"])
@@ -411,7 +412,7 @@ class Controller:
             assert self.spec is not None and self.sample is not None
             profile = self._fresh_pose("robot_profile")
             if profile is None:
-                self._error("the robot-held profile is not seen by motion capture")
+                self._wait_for_mocap("robot-held profile")
                 return
             x_g = self.executor.position_grasp(self.spec)
             q_start = self.sample.q.copy()
@@ -433,6 +434,13 @@ class Controller:
             return
         if self._segment_finished() and not self._gripper_waiting():
             self._enter(State.PRE_GRASP)
+
+    def _wait_for_mocap(self, what: str) -> None:
+        """A state that needs a body motion capture does not see: wait a little, then ERROR."""
+        if (self.tick - self._state_tick) * self.dt > self.mocap_wait:
+            self._error(f"the {what} is not seen by motion capture")
+        else:
+            self._set_alert(f"Waiting for motion capture of the {what}.", ALERT_WARN)
 
     def _planned_ee(self) -> pin.SE3:
         """The end-effector pose at the end of the active segment (the intended pose, not the measured)."""
@@ -471,7 +479,7 @@ class Controller:
             assert self.spec is not None
             profile = self._fresh_pose("robot_profile")
             if profile is None:
-                self._error("the robot-held profile is not seen by motion capture")
+                self._wait_for_mocap("robot-held profile")
                 return
             ee = self._planned_ee()
             spec = self.spec
