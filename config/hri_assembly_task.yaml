@@ -101,10 +101,12 @@ controller:
   mocap_max_age: 0.5              # a motion-capture pose older than this is not used to start a motion [s]
   mocap_wait: 2.0                 # a state waits this long for a body motion capture does not see, then ERROR [s]
   gripper_timeout: 6.0            # longest wait for gripper_node's feedback [s]
-  alignment:                      # ALIGNMENT -> ASSEMBLY once the end-effector is this close to the alignment pose
-    position_tolerance: 0.002     # [m]
-    rotation_tolerance: 0.0175    # [rad] (1 deg)
-    contact_force: 5.0            # ... or once contact with the person's profile pushes this hard [N]
+  alignment:                      # ALIGNMENT: to a stand-off, then a guarded move into contact (beyond the thesis)
+    standoff: 0.04                # the robot's profile first stops this far from the person's face, along its normal [m]
+    standoff_tolerance: 0.003     # ... reached when the end-effector is this close to that pose [m]
+    insertion_speed: 0.02         # then closes the gap at this speed [m/s] (well under ISO 10218-1's 0.25 m/s)
+    preload: 0.0005               # ... to at most this past zero gap, a light press for the screwing [m]
+    contact_force: 5.0            # ... or until the external force along the face normal exceeds this [N]
   grasp_check:                    # the held profile as motion capture sees it must be this close to the planned grasp
     max_offset: 0.02              # [m]
     max_angle_deg: 10.0           # [deg]

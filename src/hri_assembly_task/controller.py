@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Mapping
 
 import numpy as np
@@ -128,9 +128,12 @@ class Controller:
         self.mocap_max_age = float(c["mocap_max_age"])
         self.mocap_wait = float(c["mocap_wait"])
         self.gripper_timeout = float(c["gripper_timeout"])
-        self.align_pos_tol = float(c["alignment"]["position_tolerance"])
-        self.align_rot_tol = float(c["alignment"]["rotation_tolerance"])
-        self.contact_force = float(c["alignment"]["contact_force"])
+        a = c["alignment"]
+        self.standoff = float(a["standoff"])
+        self.standoff_tolerance = float(a["standoff_tolerance"])
+        self.insertion_speed = float(a["insertion_speed"])
+        self.preload = float(a["preload"])
+        self.contact_force = float(a["contact_force"])
         self.grasp_max_offset = float(c["grasp_check"]["max_offset"])
         self.grasp_max_angle = float(np.radians(c["grasp_check"]["max_angle_deg"]))
         self.retarget_pos = float(c["retarget_deadband"]["position"])
@@ -152,6 +155,9 @@ class Controller:
         self._human_version = 0
         self._retargeted_version = 0
         self._last_retarget_pose: pin.SE3 | None = None
+        self._depth = 0.0
+        self._retargeted_depth = 0.0
+        self._insertion = "approach"
         self._job: _Job | None = None
         self._segment_planned = False
         self._state_tick = 0
@@ -488,7 +494,14 @@ class Controller:
             self._enter(State.ALIGNMENT)
 
     def _tracking(self) -> None:
-        """ALIGNMENT and ASSEMBLY: follow the person's profile on every motion-capture frame."""
+        """ALIGNMENT and ASSEMBLY: follow the person's profile on every motion-capture frame.
+
+        Beyond the thesis (which aimed straight at the contact pose): ALIGNMENT first brings the
+        robot's profile to a stand-off short of the person's face, along that face's normal z_h,
+        then closes the gap as a guarded move at a low speed, stopping where contact pushes back
+        (or at a small preload past zero gap). The profiles thus meet end-on at a bounded force
+        instead of the free end sweeping into the side of the person's profile.
+        """
         assert self.spec is not None and self.grasp is not None and self.sample is not None
         if self.human_filtered is None or self.sample.stamp - self.human_filtered[0] > self.mocap_max_age:
             if not self._segment_planned:
@@ -497,11 +510,35 @@ class Controller:
         if not self._segment_planned:
             self._init_alignment()
             return
-        if self._job is None and self._human_version != self._retargeted_version:
+        if self.state is State.ALIGNMENT:
+            self._advance_insertion()
+        depth_moved = abs(self._depth - self._retargeted_depth) > self.retarget_pos
+        if self._job is None and (self._human_version != self._retargeted_version or depth_moved):
             self._retarget()
-        if self.state is State.ALIGNMENT and self._job is None and self.target_pose is not None and self._aligned():
+        if self.state is State.ALIGNMENT and self._job is None and self._insertion == "contact" and self.traj.done:
             self._enter(State.ASSEMBLY)
             self._segment_planned = True
+
+    def _advance_insertion(self) -> None:
+        """approach (to the stand-off) -> insert (close the gap at insertion_speed) -> contact."""
+        assert self.sample is not None and self.target_pose is not None and self.human_filtered is not None
+        if self._insertion == "approach":
+            ee = self.sample.O_T_EE if self.sample.O_T_EE is not None else self.kin.forward_kinematics(self.sample.q)
+            if self.traj.done and np.linalg.norm(ee.translation - self.target_pose.translation) < self.standoff_tolerance:
+                self._insertion = "insert"
+        elif self._insertion == "insert":
+            normal = self.human_filtered[1].rotation[:, 2]
+            push = abs(float(np.dot(self.sample.F_ext[:3], normal)))
+            if push > self.contact_force:
+                self._insertion = "contact"
+            else:
+                self._depth = max(self._depth - self.insertion_speed * self.dt, -self.preload)
+                if self._depth <= -self.preload:
+                    self._insertion = "contact"
+
+    def _shifted(self, cand: Any, human: pin.SE3, depth: float) -> pin.SE3:
+        """The alignment pose moved ``depth`` back along the person's face normal z_h."""
+        return pin.SE3(cand.ee_pose.rotation, cand.ee_pose.translation + depth * human.rotation[:, 2])
 
     def _init_alignment(self) -> None:
         # Algorithm 7 (INITALIGNOBJECT) with Eq. 5.3: every approach, keep the feasible one nearest
@@ -514,20 +551,26 @@ class Controller:
         if not self._measure_grasp():
             return
         ee_T_profile = self.ee_T_profile
+        depth = self.standoff
+        self._depth, self._insertion = depth, "approach"
 
-        def job() -> tuple[np.ndarray | None, Any, float | None]:
+        def job() -> tuple[np.ndarray | None, Any, pin.SE3 | None, float | None]:
             q, cand = self.executor.init_align_object(human, grasp, spec, seed, posture=True, ee_T_profile=ee_T_profile)
-            return q, cand, (self._tool_scale(seed, q) if q is not None else None)
-
-        def done(result: tuple[np.ndarray | None, Any, float | None]) -> None:
-            q, cand, scale = result
             if q is None:
+                return None, cand, None, None
+            target = self._shifted(cand, human, depth)
+            q = self.executor.solve(target, q, posture=False)
+            return q, cand, target, (self._tool_scale(seed, q) if q is not None else None)
+
+        def done(result: tuple[np.ndarray | None, Any, pin.SE3 | None, float | None]) -> None:
+            q, cand, target, scale = result
+            if q is None or target is None:
                 self._error("no inverse kinematics solution to align with the person's profile")
                 return
             self.approach = cand.approach
-            self._retargeted_version = version
+            self._retargeted_version, self._retargeted_depth = version, depth
             self._last_retarget_pose = human
-            self._start_segment("alignment", cand.ee_pose, q, scale)
+            self._start_segment("alignment", target, q, scale)
 
         self._submit("planning the alignment", job, done)
         self._segment_planned = True
@@ -553,12 +596,13 @@ class Controller:
         return True
 
     def _retarget(self) -> None:
-        """A new alignment target from the latest filtered frame (not a 1 Hz timer)."""
+        """A new alignment target from the latest filtered frame (not a 1 Hz timer) and the current
+        insertion depth."""
         assert self.human_filtered is not None and self.spec is not None and self.grasp is not None
         human = self.human_filtered[1]
-        version = self._human_version
+        version, depth = self._human_version, self._depth
         last = self._last_retarget_pose
-        if last is not None:
+        if last is not None and abs(depth - self._retargeted_depth) <= self.retarget_pos:
             d = last.actInv(human)
             if np.linalg.norm(d.translation) < self.retarget_pos and np.linalg.norm(pin.log3(d.rotation)) < self.retarget_rot:
                 self._retargeted_version = version
@@ -567,14 +611,18 @@ class Controller:
         q_from = self.traj.q_d.copy()
         spec, grasp, approach, ee_T_profile = self.spec, self.grasp, self.approach, self.ee_T_profile
 
-        def job() -> tuple[np.ndarray | None, Any, float | None]:
-            q, cand = self.executor.init_align_object(human, grasp, spec, seed, approach=approach, posture=False,
-                                                      ee_T_profile=ee_T_profile)
-            return q, cand, (self._tool_scale(q_from, q) if q is not None else None)
+        def job() -> tuple[np.ndarray | None, pin.SE3, float | None]:
+            cands = self.executor.align_candidates(human, self.kin.forward_kinematics(seed), grasp, spec)
+            cand = next(c for c in cands if c.approach == approach)
+            if ee_T_profile is not None:
+                cand = replace(cand, ee_pose=cand.robot_profile_pose * ee_T_profile.inverse())
+            target = self._shifted(cand, human, depth)
+            q = self.executor.solve(target, seed, posture=False)
+            return q, target, (self._tool_scale(q_from, q) if q is not None else None)
 
-        def done(result: tuple[np.ndarray | None, Any, float | None]) -> None:
-            q, cand, scale = result
-            self._retargeted_version = version
+        def done(result: tuple[np.ndarray | None, pin.SE3, float | None]) -> None:
+            q, target, scale = result
+            self._retargeted_version, self._retargeted_depth = version, depth
             if q is None:
                 # One unreachable frame is held over: the segment goes on to the last target.
                 self._set_alert("The person's profile is out of reach: holding the last target.", ALERT_WARN)
@@ -585,23 +633,13 @@ class Controller:
                 self._set_alert(f"Retarget refused, holding the last target: {e}", ALERT_WARN)
                 return
             self._last_retarget_pose = human
-            self.target_pose = cand.ee_pose
+            self.target_pose = target
             self.segment_events += 1
 
         self._submit("retargeting", job, done)
 
     def _tool_scale(self, q_from: np.ndarray, q_target: np.ndarray) -> float:
         return tool_speed_scale(self.kin, q_from, q_target, self.tool_speed_near_person, self.limits.dq_max)
-
-    def _aligned(self) -> bool:
-        """ALIGNMENT -> ASSEMBLY: the end-effector reached the alignment pose, or contact took it up."""
-        assert self.sample is not None and self.target_pose is not None
-        ee = self.sample.O_T_EE if self.sample.O_T_EE is not None else self.kin.forward_kinematics(self.sample.q)
-        d = ee.actInv(self.target_pose)
-        reached = (self.traj.done and np.linalg.norm(d.translation) < self.align_pos_tol
-                   and np.linalg.norm(pin.log3(d.rotation)) < self.align_rot_tol)
-        contact = self.traj.done and np.linalg.norm(self.sample.F_ext[:3]) > self.contact_force
-        return bool(reached or contact)
 
     def _release(self) -> None:
         if not self._segment_planned:
