@@ -106,7 +106,8 @@ controller:
     standoff_tolerance: 0.003     # ... reached when the end-effector is this close to that pose [m]
     insertion_speed: 0.02         # then closes the gap at this speed [m/s] (well under ISO 10218-1's 0.25 m/s)
     preload: 0.0005               # ... to at most this past zero gap, a light press for the screwing [m]
-    contact_force: 5.0            # ... or until the external force along the face normal exceeds this [N]
+    contact_force: 5.0            # ... or until the external force along the face normal exceeds this [N] ...
+    contact_debounce: 0.02        # ... for this long [s]
   grasp_check:                    # the held profile as motion capture sees it must be this close to the planned grasp
     max_offset: 0.02              # [m]
     max_angle_deg: 10.0           # [deg]

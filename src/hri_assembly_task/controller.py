@@ -134,6 +134,7 @@ class Controller:
         self.insertion_speed = float(a["insertion_speed"])
         self.preload = float(a["preload"])
         self.contact_force = float(a["contact_force"])
+        self.contact_debounce = float(a["contact_debounce"])
         self.grasp_max_offset = float(c["grasp_check"]["max_offset"])
         self.grasp_max_angle = float(np.radians(c["grasp_check"]["max_angle_deg"]))
         self.retarget_pos = float(c["retarget_deadband"]["position"])
@@ -157,7 +158,8 @@ class Controller:
         self._last_retarget_pose: pin.SE3 | None = None
         self._depth = 0.0
         self._retargeted_depth = 0.0
-        self._insertion = "approach"
+        self._insertion = "planning"   # ALIGNMENT: planning -> approach -> insert -> contact
+        self._push_ticks = 0
         self._job: _Job | None = None
         self._segment_planned = False
         self._state_tick = 0
@@ -522,14 +524,18 @@ class Controller:
     def _advance_insertion(self) -> None:
         """approach (to the stand-off) -> insert (close the gap at insertion_speed) -> contact."""
         assert self.sample is not None and self.target_pose is not None and self.human_filtered is not None
+        if self._insertion == "planning":
+            return
         if self._insertion == "approach":
             ee = self.sample.O_T_EE if self.sample.O_T_EE is not None else self.kin.forward_kinematics(self.sample.q)
             if self.traj.done and np.linalg.norm(ee.translation - self.target_pose.translation) < self.standoff_tolerance:
-                self._insertion = "insert"
+                self._insertion, self._push_ticks = "insert", 0
         elif self._insertion == "insert":
-            normal = self.human_filtered[1].rotation[:, 2]
-            push = abs(float(np.dot(self.sample.F_ext[:3], normal)))
-            if push > self.contact_force:
+            # O_F_ext_hat_K is what the robot exerts on its surroundings (franka's sign): pressing the
+            # profile onto the person's face pushes along -z_h. Debounced, so a spike is not contact.
+            push = -float(np.dot(self.sample.F_ext[:3], self.human_filtered[1].rotation[:, 2]))
+            self._push_ticks = self._push_ticks + 1 if push > self.contact_force else 0
+            if self._push_ticks * self.dt >= self.contact_debounce:
                 self._insertion = "contact"
             else:
                 self._depth = max(self._depth - self.insertion_speed * self.dt, -self.preload)
@@ -552,7 +558,7 @@ class Controller:
             return
         ee_T_profile = self.ee_T_profile
         depth = self.standoff
-        self._depth, self._insertion = depth, "approach"
+        self._depth, self._insertion = depth, "planning"
 
         def job() -> tuple[np.ndarray | None, Any, pin.SE3 | None, float | None]:
             q, cand = self.executor.init_align_object(human, grasp, spec, seed, posture=True, ee_T_profile=ee_T_profile)
@@ -571,6 +577,7 @@ class Controller:
             self._retargeted_version, self._retargeted_depth = version, depth
             self._last_retarget_pose = human
             self._start_segment("alignment", target, q, scale)
+            self._insertion = "approach"
 
         self._submit("planning the alignment", job, done)
         self._segment_planned = True
