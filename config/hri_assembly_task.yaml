@@ -101,6 +101,8 @@ controller:
   mocap_max_age: 0.5              # a motion-capture pose older than this is not used to start a motion [s]
   mocap_wait: 2.0                 # a state waits this long for a body motion capture does not see, then ERROR [s]
   gripper_timeout: 6.0            # longest wait for gripper_node's feedback [s]
+  gripper_handshake_timeout: 0.5  # a command not acknowledged on /gripper_node/handshake by then is sent again [s] ...
+  gripper_handshake_attempts: 3   # ... this many times in all, then ERROR
   alignment:                      # ALIGNMENT: to a stand-off, then a guarded move into contact (beyond the thesis)
     standoff: 0.04                # the robot's profile first stops this far from the person's face, along its normal [m]
     standoff_tolerance: 0.003     # ... reached when the end-effector is this close to that pose [m]

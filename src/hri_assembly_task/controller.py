@@ -128,6 +128,8 @@ class Controller:
         self.mocap_max_age = float(c["mocap_max_age"])
         self.mocap_wait = float(c["mocap_wait"])
         self.gripper_timeout = float(c["gripper_timeout"])
+        self.handshake_timeout = float(c["gripper_handshake_timeout"])
+        self.handshake_attempts = int(c["gripper_handshake_attempts"])
         a = c["alignment"]
         self.standoff = float(a["standoff"])
         self.standoff_tolerance = float(a["standoff_tolerance"])
@@ -168,6 +170,10 @@ class Controller:
         self._gripper_sent_tick = 0
         self._commands: deque[tuple[str, TaskSpec | None]] = deque()
         self._feedback: deque[str] = deque()
+        self._handshakes: deque[str] = deque()
+        self._gripper_command: str | None = None
+        self._gripper_acked = False
+        self._gripper_attempts = 0
         self.gripper_outbox: deque[str] = deque()
         self.events: deque[tuple[int, str]] = deque(maxlen=1000)
         self.segment_events = 0
@@ -177,6 +183,10 @@ class Controller:
     def command(self, command: str, spec: TaskSpec | None = None) -> None:
         """Queue an operator command (TaskInfo.command); applied at the next sample."""
         self._commands.append((command, spec))
+
+    def on_gripper_handshake(self, command: str) -> None:
+        """gripper_node acknowledged ``command`` (/gripper_node/handshake)."""
+        self._handshakes.append(command)
 
     def on_gripper_feedback(self, feedback: str) -> None:
         """Queue gripper_node's feedback (home_reached, close_reached, grasp_reached, gripper_failure)."""
@@ -347,6 +357,9 @@ class Controller:
             State.RELEASE: self._release,
             State.RETREAT: self._retreat,
         }.get(self.state)
+        while self._handshakes:
+            if self._handshakes.popleft() == self._gripper_command:
+                self._gripper_acked = True
         feedback = list(self._feedback)
         self._feedback.clear()
         for fb in feedback:
@@ -363,14 +376,28 @@ class Controller:
 
     def _send_gripper(self, command: str, expect: str) -> None:
         self.gripper_outbox.append(command)
-        self._gripper_expect = expect
+        self._gripper_command, self._gripper_expect = command, expect
+        self._gripper_acked, self._gripper_attempts = False, 1
         self._gripper_sent_tick = self.tick
 
     def _gripper_waiting(self) -> bool:
-        """True while a gripper command is outstanding; ERROR once it takes too long."""
+        """True while a gripper command is outstanding; ERROR once it takes too long.
+
+        A command gripper_node did not acknowledge on /gripper_node/handshake (lost, e.g. sent
+        before the connection stood) is sent again, a few times.
+        """
         if self._gripper_expect is None:
             return False
-        if (self.tick - self._gripper_sent_tick) * self.dt > self.gripper_timeout:
+        waited = (self.tick - self._gripper_sent_tick) * self.dt
+        if not self._gripper_acked and waited > self.handshake_timeout * self._gripper_attempts:
+            if self._gripper_attempts >= self.handshake_attempts:
+                self._error(f"gripper_node did not acknowledge '{self._gripper_command}' "
+                            f"({self._gripper_attempts} attempts): is it running?")
+                return True
+            assert self._gripper_command is not None
+            self.gripper_outbox.append(self._gripper_command)
+            self._gripper_attempts += 1
+        elif waited > self.gripper_timeout:
             self._error(f"no {self._gripper_expect} from gripper_node within {self.gripper_timeout:g} s")
         return True
 

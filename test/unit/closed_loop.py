@@ -27,6 +27,7 @@ class Loop:
     states: list[str] = field(default_factory=list)
     log: dict[str, list[np.ndarray]] = field(default_factory=lambda: {"q": [], "dq": [], "tau": [], "q_d": []})
     human_motion: object = None
+    drop_gripper_commands: int = 0  # lose this many commands on the way to gripper_node
 
     def __post_init__(self) -> None:
         kin = self.controller.kin
@@ -44,6 +45,10 @@ class Loop:
         c = self.controller
         while c.gripper_outbox:
             cmd = c.gripper_outbox.popleft()
+            if self.drop_gripper_commands > 0:
+                self.drop_gripper_commands -= 1
+                continue
+            c.on_gripper_handshake(cmd)
             if cmd == "open":
                 self.attached = None
                 self._pending.append((self.t + self.gripper_delay, "home_reached"))

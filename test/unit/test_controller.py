@@ -125,3 +125,17 @@ class TestOperatorCommands:
         c.command("reset")
         loop.run_for(0.01)
         assert c.state.value == "IDLE"
+
+    def test_lost_gripper_command_is_resent(self, config):
+        """A gripper command gripper_node never acknowledged is sent again; the task goes on."""
+        loop = make_loop(config, TaskSpec())
+        loop.drop_gripper_commands = 1
+        assert loop.run_until("PRE_GRASP", 10.0), (loop.states, loop.controller.alert)
+
+    def test_no_gripper_node_is_an_error(self, config):
+        """With no gripper_node answering, ERROR names it after the handshake attempts."""
+        loop = make_loop(config, TaskSpec())
+        loop.drop_gripper_commands = 100
+        assert not loop.run_until("PRE_GRASP", 10.0)
+        assert loop.controller.state.value == "ERROR" and "acknowledge" in loop.controller.alert
+

@@ -73,6 +73,7 @@ class ControllerNode:
         self.pub_gripper = rospy.Publisher("/gripper_node/command", String, queue_size=10, latch=False)
         rospy.Subscriber("/hri_assembly_task/task_command", TaskInfo, self._on_command, queue_size=20)
         rospy.Subscriber("/gripper_node/feedback", String, self._on_gripper_feedback, queue_size=20)
+        rospy.Subscriber("/gripper_node/handshake", String, self._on_gripper_handshake, queue_size=20)
 
         self._cmd = JointState(name=self.arm_joints)
         self._data = Data()
@@ -95,6 +96,9 @@ class ControllerNode:
     def _on_command(self, msg: TaskInfo) -> None:
         spec = spec_from_task_info(msg) if msg.command == TaskInfo.CMD_START else None
         self.controller.command(msg.command, spec)
+
+    def _on_gripper_handshake(self, msg: String) -> None:
+        self.controller.on_gripper_handshake(msg.data)
 
     def _on_gripper_feedback(self, msg: String) -> None:
         self.controller.on_gripper_feedback(msg.data)
