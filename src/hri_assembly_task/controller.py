@@ -264,6 +264,7 @@ class Controller:
         if state is State.APPROACH and spec is not None:
             return "The robot goes to pick its profile. " + presentation_instruction(spec)
         return {
+            State.PRE_GRASP: "Lowering the open gripper around the profile.",
             State.GRASP: "Grasping the profile.",
             State.LIFT: "Lifting the profile: get ready to present yours.",
             State.REORIENTATION: "Turning the profile vertical.",
