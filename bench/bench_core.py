@@ -4,7 +4,8 @@ Times, each call measured on its own with perf_counter_ns (p50 / p99 [us]):
 JointTrajectory.step (sampling an active segment), JointTrajectory.retarget (a new Ruckig segment
 from a moving state, as on every 250 Hz motion-capture frame), JointImpedanceController.compute
 (Eq. 3.4 with rate limit and saturation; the Coriolis term computed beforehand), PoseFilter.update,
-the grasp QP (PIQP), and one pinned alignment IK from the last solution (what a retarget needs).
+the grasp QP (PIQP), one pinned alignment IK from the last solution (what a retarget needs), and
+the planning of a straight 0.2 m Cartesian segment (PRE-GRASP) [ms].
 """
 
 from __future__ import annotations
@@ -95,11 +96,22 @@ def run(n: int = 20000) -> dict[str, float]:
 
     res["align_ik_p50_us"], res["align_ik_p99_us"] = _percentiles(align_ik, len(moved))
 
+    # A straight PRE-GRASP segment (0.20 m down at 0.1 m/s, 2.3 s = 2300 samples of differential IK).
+    above = pin.SE3(np.diag([1.0, -1.0, -1.0]), np.array([0.45, -0.2, 0.21]))
+    q_above = ks.inverse_kinematics(above, ready)
+    assert q_above is not None
+    below = pin.SE3(above.rotation, above.translation - np.array([0.0, 0.0, 0.2]))
+    tr.reset(q_above)
+    ms = [tr.cartesian_segment(ks, below).planning_time * 1e3 for _ in range(20)]
+    res["cartesian_0_2m_plan_p50_ms"] = round(float(np.percentile(ms, 50)), 2)
+    res["cartesian_0_2m_plan_max_ms"] = round(float(np.max(ms)), 2)
+
     print(
         "core: JointTrajectory.step p50 {traj_step_p50_us} / p99 {traj_step_p99_us} us; retarget {traj_retarget_p50_us} / "
         "{traj_retarget_p99_us} us; JointImpedanceController.compute {impedance_p50_us} / {impedance_p99_us} us "
         "(+ coriolis {coriolis_p50_us} us); PoseFilter.update {pose_filter_p50_us} / {pose_filter_p99_us} us; "
-        "grasp QP {grasp_qp_p50_us} / {grasp_qp_p99_us} us; alignment IK per frame {align_ik_p50_us} / {align_ik_p99_us} us".format(**res)
+        "grasp QP {grasp_qp_p50_us} / {grasp_qp_p99_us} us; alignment IK per frame {align_ik_p50_us} / {align_ik_p99_us} us; "
+        "straight 0.2 m segment planned in {cartesian_0_2m_plan_p50_ms} ms p50 / {cartesian_0_2m_plan_max_ms} ms max".format(**res)
     )
     return res
 

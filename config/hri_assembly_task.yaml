@@ -64,6 +64,21 @@ trajectory:
   acceleration_scale: 0.3       # [-] of ddq_max
   jerk_scale: 0.05              # [-] of dddq_max (375-500 rad/s^3: smooth enough for the impedance loop to follow)
   tool_speed_near_person: 0.25  # [m/s] panda_ee speed cap in ALIGNMENT / ASSEMBLY: ISO 10218-1 reduced speed
+  # Straight end-effector segments (PRE-GRASP, LIFT, RETREAT; JointTrajectory.plan_cartesian). The
+  # thesis gave its 0.15-0.20 m PRE-GRASP / LIFT segments 3-7 s (Listings A.2, A.4: 0.03-0.07 m/s);
+  # we move onto the part at 0.1 m/s, 40 % of ISO 10218-1's 0.25 m/s reduced speed (ours), with
+  # 0.2 s to reach it. Angular limits: the linear ones over a 0.2 m lever arm (the held profile's
+  # reach). The joints are checked against the segment limits above (velocity/acceleration/jerk_scale).
+  cartesian:
+    max_speed: 0.1                # [m/s]
+    max_acceleration: 0.5         # [m/s^2]
+    max_jerk: 5.0                 # [m/s^3]
+    max_angular_speed: 0.5        # [rad/s]
+    max_angular_acceleration: 2.5 # [rad/s^2]
+    max_angular_jerk: 25.0        # [rad/s^3]
+    path_tolerance: 1.0e-4        # [m] a sample farther off the line (position + 0.1 m x angle) is a singularity (ours)
+    max_retries: 4                # [-] slow-downs tried when a joint limit is exceeded
+    retry_margin: 0.9             # [-] each slow-down aims 10 % under the limit that was exceeded
 
 # Filter on the tracked human-held profile (tracking.PoseFilter). Tremor 6-12 Hz, 50-200 um RMS;
 # OptiTrack jitter ~0.05 mm (docs: reference.md). A Butterworth (zeta = 1/sqrt(2)) at 2.2 Hz

@@ -33,7 +33,7 @@ from .planning import InlinePlanner
 from .subtasks import GraspInfo, SubtaskExecutor
 from .task import ProfileGeometry, TaskSpec, TaskSpecError
 from .tracking import PoseFilter
-from .trajectory import JointTrajectory, TrajectoryError, tool_speed_scale
+from .trajectory import JointTrajectory, SampledSegment, TrajectoryError, tool_speed_scale
 
 ALERT_NONE, ALERT_INFO, ALERT_WARN, ALERT_ERROR = 0, 1, 2, 3
 MODE_NONE = "none"
@@ -374,10 +374,30 @@ class Controller:
         return entry[1]
 
     def _plan_segment(self, what: str, pose_fn: Callable[[], pin.SE3], posture: bool,
-                      near_person: bool = False) -> None:
+                      near_person: bool = False, cartesian: bool = False) -> None:
         """Submit IK for the pose ``pose_fn`` builds; on success start an offline segment to it,
-        at the reduced tool speed when ``near_person``."""
+        at the reduced tool speed when ``near_person``.
+
+        ``cartesian``: a straight end-effector segment to the pose instead (PRE-GRASP, LIFT,
+        RETREAT), its joints by differential IK from the desired joints, which are at rest here
+        (the previous segment has finished); ``posture`` does not apply to it.
+        """
         seed = self.traj.q_d.copy()
+
+        if cartesian:
+            speed = min(self.traj.cartesian.max_speed, self.tool_speed_near_person) if near_person else None
+
+            def cartesian_job() -> tuple[pin.SE3, SampledSegment]:
+                pose = pose_fn()
+                return pose, self.traj.cartesian_segment(self.kin, pose, seed, max_speed=speed)
+
+            def cartesian_done(result: tuple[pin.SE3, SampledSegment]) -> None:
+                pose, segment = result
+                self._start_segment(what, pose, segment, None)
+
+            self._submit(f"planning the straight {what} segment", cartesian_job, cartesian_done)
+            self._segment_planned = True
+            return
 
         def job() -> tuple[pin.SE3, np.ndarray | None, float | None]:
             pose = pose_fn()
@@ -395,9 +415,14 @@ class Controller:
         self._submit(f"planning the {what} pose", job, done)
         self._segment_planned = True
 
-    def _start_segment(self, what: str, pose: pin.SE3, q: np.ndarray, velocity_scale: float | None) -> None:
+    def _start_segment(self, what: str, pose: pin.SE3, q: np.ndarray | SampledSegment,
+                       velocity_scale: float | None) -> None:
+        """Start a joint segment to ``q`` (or follow a straight sampled segment) reaching ``pose``; ERROR if refused."""
         try:
-            self.traj.plan(q, velocity_scale=velocity_scale)
+            if isinstance(q, SampledSegment):
+                self.traj.follow(q)
+            else:
+                self.traj.plan(q, velocity_scale=velocity_scale)
         except TrajectoryError as e:
             self._error(f"the {what} trajectory could not be initialised: {e}")
             return
@@ -445,7 +470,7 @@ class Controller:
         # measured one, so tracking errors do not add up into the targets.
         if not self._segment_planned:
             ee = self._planned_ee()
-            self._plan_segment("pre-grasp", lambda: self.executor.pre_grasp_pose(ee), posture=False)
+            self._plan_segment("pre-grasp", lambda: self.executor.pre_grasp_pose(ee), posture=False, cartesian=True)
         elif self._segment_finished():
             self._enter(State.GRASP)
 
@@ -462,7 +487,7 @@ class Controller:
         # Algorithm 5: up 0.15 m.
         if not self._segment_planned:
             ee = self._planned_ee()
-            self._plan_segment("lift", lambda: self.executor.lift_pose(ee), posture=False)
+            self._plan_segment("lift", lambda: self.executor.lift_pose(ee), posture=False, cartesian=True)
         elif self._segment_finished():
             assert self.spec is not None
             self._enter(next_state(self.spec, State.LIFT))
@@ -608,6 +633,7 @@ class Controller:
         # Back out along the approach axis, clear of the assembled profiles.
         if not self._segment_planned:
             ee = self._planned_ee()
-            self._plan_segment("retreat", lambda: self.executor.retreat_pose(ee), posture=False, near_person=True)
+            self._plan_segment("retreat", lambda: self.executor.retreat_pose(ee), posture=False, near_person=True,
+                               cartesian=True)
         elif self._segment_finished():
             self._enter(State.DONE)

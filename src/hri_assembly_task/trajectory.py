@@ -13,15 +13,29 @@ impossible Ruckig falls back to plain time synchronisation. Durations are multip
 
 Stepping samples the precomputed segment (Trajectory.at_time, well under a microsecond in C++);
 only plan/retarget run Ruckig's calculation (a few microseconds).
+
+Straight Cartesian segments (PRE-GRASP, LIFT, RETREAT: a straight joint line bends the fingertip's
+path by centimetres): :func:`sample_cartesian` time-scales the path parameter s in [0, 1] of the
+straight line p(s) = p_0 + s (p_1 - p_0), R(s) = R_0 exp(s log(R_0^T R_1)) with a 1-DoF Ruckig
+profile under Cartesian limits, and solves the joint positions of every control sample by
+differential IK from the previous sample (one Newton step, q_k = q_{k-1} + J^+(q_{k-1}) e_k, whose
+residual the next step takes up). Velocities and accelerations are the central differences of those
+samples, so the three are consistent; they are checked against the segment's joint limits and the
+whole segment is slowed down in time when they are exceeded. It runs off the control tick (a
+planning job); stepping a sampled segment is an array lookup.
 """
 
 from __future__ import annotations
 
 import math
+import time
+from dataclasses import dataclass, fields, replace
 from typing import Any, Mapping
 
 import numpy as np
+import pinocchio as pin
 import ruckig
+from scipy.linalg.lapack import dposv as _dposv
 
 from .config import JointLimits
 from .kinematics import KinematicsSolver
@@ -45,6 +59,253 @@ def _scale(name: str, value: float) -> float:
     return v
 
 
+@dataclass(frozen=True)
+class CartesianLimits:
+    """Limits of a straight end-effector segment (config ``trajectory.cartesian``).
+
+    max_speed [m/s], max_acceleration [m/s^2], max_jerk [m/s^3] bound the end-effector origin's
+    motion along the line; max_angular_speed [rad/s], max_angular_acceleration [rad/s^2],
+    max_angular_jerk [rad/s^3] the rotation about the slerp's fixed axis. path_tolerance [m]: the
+    largest distance of a sample's pose from the line (the differential IK's residual; a larger one
+    means a singularity). max_retries: how often the segment is slowed down when a joint limit is
+    exceeded; retry_margin in (0, 1): the extra slow-down of each retry.
+    """
+
+    max_speed: float = 0.1
+    max_acceleration: float = 0.5
+    max_jerk: float = 5.0
+    max_angular_speed: float = 0.5
+    max_angular_acceleration: float = 2.5
+    max_angular_jerk: float = 25.0
+    path_tolerance: float = 1.0e-4
+    max_retries: int = 4
+    retry_margin: float = 0.9
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            if f.name == "max_retries":
+                if not (isinstance(self.max_retries, int) and self.max_retries >= 0):
+                    raise TrajectoryError(f"cartesian.max_retries: {self.max_retries!r} must be a whole number >= 0")
+                continue
+            v = float(getattr(self, f.name))
+            if not (math.isfinite(v) and v > 0.0):
+                raise TrajectoryError(f"cartesian.{f.name}: {getattr(self, f.name)!r} must be a positive number")
+        if not self.retry_margin < 1.0:
+            raise TrajectoryError(f"cartesian.retry_margin: {self.retry_margin!r} must be below 1")
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any]) -> "CartesianLimits":
+        """From ``trajectory.cartesian`` (every key optional)."""
+        section = dict(cfg.get("trajectory", {}).get("cartesian", {}))
+        known = {f.name for f in fields(cls)}
+        unknown = set(section) - known
+        if unknown:
+            raise TrajectoryError(f"trajectory.cartesian: unknown keys {sorted(unknown)}")
+        return cls(**{k: (int(v) if k == "max_retries" else float(v)) for k, v in section.items()})
+
+
+@dataclass(frozen=True)
+class SampledSegment:
+    """A segment given as its control samples: q, dq, ddq are (N + 1) x 7 [rad, rad/s, rad/s^2],
+    read-only, sample k at time k dt, q[0] the start and q[N] the end, both at rest.
+
+    start, goal: the frame's poses at both ends [panda_link0]; time_scale: the slow-down the joint
+    limits forced (1 = the Cartesian limits as asked); limits: the Cartesian limits finally used;
+    planning_time: wall time the planning took [s] (for benchmarks, never for decisions).
+    """
+
+    q: np.ndarray
+    dq: np.ndarray
+    ddq: np.ndarray
+    dt: float
+    frame: str
+    start: pin.SE3
+    goal: pin.SE3
+    time_scale: float
+    limits: CartesianLimits
+    planning_time: float
+
+    @property
+    def duration(self) -> float:
+        """[s]"""
+        return (len(self.q) - 1) * self.dt
+
+    def at_time(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The sample nearest t [s] (segments are stepped on their own samples), clamped to the end."""
+        k = min(max(int(round(t / self.dt)), 0), len(self.q) - 1)
+        return self.q[k], self.dq[k], self.ddq[k]
+
+
+def _line_poses(start: pin.SE3, dp: np.ndarray, rot: np.ndarray, S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (k x 3) and rotations (k x 3 x 3) of the straight segment at the path parameters S:
+    p(s) = p_0 + s dp, R(s) = R_0 exp(s rot) with rot = log(R_0^T R_1) (Rodrigues' formula:
+    exp(s theta [u]x) = I + sin(s theta) [u]x + (1 - cos(s theta)) [u]x^2)."""
+    P = start.translation + S[:, None] * dp
+    theta = float(np.linalg.norm(rot))
+    if theta < 1e-12:
+        return P, np.broadcast_to(start.rotation, (len(S), 3, 3))
+    K = pin.skew(rot / theta)
+    E = np.eye(3) + np.sin(S * theta)[:, None, None] * K + (1.0 - np.cos(S * theta))[:, None, None] * (K @ K)
+    return P, start.rotation @ E
+
+
+def sample_cartesian(
+    kinematics: KinematicsSolver,
+    q_start: np.ndarray,
+    goal: pin.SE3,
+    frame: str,
+    cartesian: CartesianLimits,
+    limits: JointLimits,
+    dq_limit: np.ndarray,
+    ddq_limit: np.ndarray,
+    dddq_limit: np.ndarray,
+    dt: float,
+) -> SampledSegment:
+    """The straight segment of ``frame`` from its pose at ``q_start`` (at rest) to ``goal``, sampled every dt.
+
+    The path parameter s in [0, 1] follows a 1-DoF Ruckig profile from rest to rest whose limits
+    are the tightest of the linear and angular ones over the path's length L [m] and angle theta
+    [rad]: s' <= min(v_max / L, w_max / theta), likewise s'' and s'''. Joint samples by differential
+    IK from the previous sample (damped least squares with the solver's damping, world-aligned
+    Jacobian, error e_k = (p(s_k) - p(q_{k-1}), log(R(s_k) R(q_{k-1})^T))); the last sample is
+    iterated to the goal to within the IK's tolerances. dq, ddq: central differences, zero at
+    both ends. When |dq| / dq_limit = r_v, |ddq| / ddq_limit = r_a or the jerk ratio r_j exceed 1,
+    the Cartesian limits are scaled by k, k^2, k^3 with k = retry_margin / max(r_v, sqrt(r_a),
+    cbrt(r_j)) (a uniform slow-down in time scales velocity, acceleration and jerk so) and the
+    segment planned again, at most ``max_retries`` times.
+
+    TrajectoryError when a sample would leave the position limits (Table 4.1), a sample's pose is
+    more than path_tolerance off the line (a singularity on the way), the goal is not reached
+    exactly, or the joint limits still fail after the retries.
+    """
+    t0 = time.perf_counter()
+    q0 = kinematics.check_q(q_start, "q_start")
+    if not isinstance(goal, pin.SE3) or not (np.all(np.isfinite(goal.translation)) and np.all(np.isfinite(goal.rotation))):
+        raise TrajectoryError("goal: expected a finite pinocchio.SE3")
+    model = kinematics.model
+    data = model.createData()  # its own data: the job may run beside the control tick's kinematics
+    fid = kinematics.frame_id(frame)
+    pin.forwardKinematics(model, data, q0)
+    start = pin.updateFramePlacement(model, data, fid).copy()
+    dp = goal.translation - start.translation
+    rot = pin.log3(start.rotation.T @ goal.rotation)
+    length, angle = float(np.linalg.norm(dp)), float(np.linalg.norm(rot))
+    zero = _readonly(np.zeros((1, _DOFS)))
+    if length < 1e-9 and angle < 1e-9:
+        return SampledSegment(_readonly(q0.reshape(1, _DOFS).copy()), zero, zero, dt, frame, start, goal.copy(), 1.0,
+                              cartesian, time.perf_counter() - t0)
+    damping_eye = kinematics.params.damping * np.eye(6)
+    scale = 1.0
+    cart = cartesian
+    for attempt in range(cartesian.max_retries + 1):
+        s_traj = _path_profile(cart, length, angle, dt)
+        n = int(round(s_traj.duration / dt))
+        S = np.array([s_traj.at_time(k * dt)[0][0] for k in range(n + 1)])
+        S[n] = 1.0
+        P_t, R_t = _line_poses(start, dp, rot, S)
+        Q = np.empty((n + 1, _DOFS))
+        P = np.empty((n + 1, 3))
+        R = np.empty((n + 1, 3, 3))
+        q = q0.copy()
+        Q[0], P[0], R[0] = q0, start.translation, start.rotation
+        J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
+        M = data.oMf[fid]
+        for k in range(1, n + 1):
+            e = np.concatenate((P_t[k] - M.translation, pin.log3(R_t[k] @ M.rotation.T)))
+            # (J J^T + lambda I) x = e by LAPACK's Cholesky (dposv): np.linalg.solve's overhead is
+            # several times the solve itself, and this runs once per sample.
+            _, x, info = _dposv(J @ J.T + damping_eye, e)
+            if info != 0:
+                raise TrajectoryError(f"differential IK failed at {100.0 * k / n:.0f} % of the straight segment (LAPACK info {info})")
+            q = q + J.T @ x
+            J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
+            M = data.oMf[fid]
+            Q[k], P[k], R[k] = q, M.translation, M.rotation
+        cos_err = (np.einsum("kij,kij->k", R_t, R) - 1.0) / 2.0
+        worst = float(np.max(np.linalg.norm(P_t - P, axis=1) + _LEVER * np.arccos(np.clip(cos_err, -1.0, 1.0))))
+        bad = np.flatnonzero(((Q < limits.q_min) | (Q > limits.q_max)).any(axis=0))
+        if bad.size:
+            i = int(bad[0])
+            k = int(np.flatnonzero((Q[:, i] < limits.q_min[i]) | (Q[:, i] > limits.q_max[i]))[0])
+            raise TrajectoryError(
+                f"the straight line to the goal leaves J{i + 1}'s position limits "
+                f"([{limits.q_min[i]:.4f}, {limits.q_max[i]:.4f}]) {100.0 * k / n:.0f} % of the way"
+            )
+        if worst > cartesian.path_tolerance:
+            raise TrajectoryError(
+                f"the arm cannot follow the straight line to the goal (a sample {1000.0 * worst:.2f} mm off it, "
+                f"at most {1000.0 * cartesian.path_tolerance:.2f} mm): a singularity on the way"
+            )
+        Q[n] = _polish(kinematics, model, data, fid, Q[n], goal, limits)
+        dQ = np.zeros_like(Q)
+        ddQ = np.zeros_like(Q)
+        dQ[1:-1] = (Q[2:] - Q[:-2]) / (2.0 * dt)
+        ddQ[1:-1] = (Q[2:] - 2.0 * Q[1:-1] + Q[:-2]) / dt**2
+        r_v = float(np.max(np.abs(dQ) / dq_limit))
+        r_a = float(np.max(np.abs(ddQ) / ddq_limit))
+        r_j = float(np.max(np.abs(np.diff(ddQ, axis=0)) / dt / dddq_limit)) if n > 1 else 0.0
+        if r_v <= 1.0 and r_a <= 1.0 and r_j <= 1.0:
+            return SampledSegment(_readonly(Q), _readonly(dQ), _readonly(ddQ), dt, frame, start, goal.copy(), scale,
+                                  cart, time.perf_counter() - t0)
+        if attempt == cartesian.max_retries:
+            break
+        k_t = cartesian.retry_margin / max(r_v, math.sqrt(r_a), r_j ** (1.0 / 3.0))
+        scale *= k_t
+        cart = replace(
+            cart,
+            max_speed=cart.max_speed * k_t, max_acceleration=cart.max_acceleration * k_t**2, max_jerk=cart.max_jerk * k_t**3,
+            max_angular_speed=cart.max_angular_speed * k_t, max_angular_acceleration=cart.max_angular_acceleration * k_t**2,
+            max_angular_jerk=cart.max_angular_jerk * k_t**3,
+        )
+    raise TrajectoryError(
+        f"the straight segment exceeds the joint limits even slowed down {1.0 / scale:.1f} times "
+        f"(velocity x{r_v:.2f}, acceleration x{r_a:.2f}, jerk x{r_j:.2f} of the allowed)"
+    )
+
+
+#: Lever arm [m] turning a rotation error into a distance, for the path tolerance: a point 0.1 m
+#: from the fingertip (about the half-length of the profile the gripper holds).
+_LEVER = 0.1
+
+
+def _path_profile(cart: CartesianLimits, length: float, angle: float, dt: float) -> ruckig.Trajectory:
+    """The time scaling s(t), 0 -> 1 from rest to rest, under the Cartesian limits (see sample_cartesian)."""
+    def bound(linear: float, angular: float) -> float:
+        return min(linear / length if length > 1e-9 else math.inf, angular / angle if angle > 1e-9 else math.inf)
+
+    inp = ruckig.InputParameter(1)
+    inp.duration_discretization = ruckig.DurationDiscretization.Discrete
+    inp.current_position, inp.target_position = [0.0], [1.0]
+    inp.max_velocity = [bound(cart.max_speed, cart.max_angular_speed)]
+    inp.max_acceleration = [bound(cart.max_acceleration, cart.max_angular_acceleration)]
+    inp.max_jerk = [bound(cart.max_jerk, cart.max_angular_jerk)]
+    out = ruckig.Trajectory(1)
+    result = ruckig.Ruckig(1, dt).calculate(inp, out)
+    if result != ruckig.Result.Working:
+        raise TrajectoryError(f"Ruckig failed to time the straight segment: {result}")
+    return out
+
+
+def _polish(kinematics: KinematicsSolver, model: pin.Model, data: pin.Data, fid: int, q: np.ndarray,
+            goal: pin.SE3, limits: JointLimits) -> np.ndarray:
+    """Newton steps from the last sample onto ``goal`` until within the IK's tolerances (a few 1e-6 m
+    at most remain from the path's samples); TrajectoryError if it does not converge there."""
+    p = kinematics.params
+    q = q.copy()
+    for _ in range(20):
+        pin.forwardKinematics(model, data, q)
+        M = pin.updateFramePlacement(model, data, fid)
+        e_p = goal.translation - M.translation
+        e_r = pin.log3(goal.rotation @ M.rotation.T)
+        if np.linalg.norm(e_p) < p.tolerance_position and np.linalg.norm(e_r) < p.tolerance_rotation:
+            if np.any(q < limits.q_min) or np.any(q > limits.q_max):
+                break
+            return q
+        J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
+        q = q + J.T @ np.linalg.solve(J @ J.T + p.damping * np.eye(6), np.concatenate((e_p, e_r)))
+    raise TrajectoryError("the straight segment does not end on the goal: the goal pose is not reached exactly")
+
+
 class JointTrajectory:
     """The desired joint state of the arm, advanced one control sample at a time.
 
@@ -52,7 +313,9 @@ class JointTrajectory:
         limits: Table 4.1's limits (position, velocity, acceleration, jerk).
         dt: control period [s] (1 ms, the Panda's 1 kHz loop).
         velocity_scale, acceleration_scale, jerk_scale: fractions in (0, 1] of dq_max, ddq_max,
-            dddq_max used for every segment (velocity_scale can be lowered per segment).
+            dddq_max used for every segment (velocity_scale can be lowered per segment); straight
+            Cartesian segments are checked against the same scaled limits.
+        cartesian: the limits of straight Cartesian segments (:meth:`plan_cartesian`).
     """
 
     def __init__(
@@ -62,6 +325,7 @@ class JointTrajectory:
         velocity_scale: float = 0.5,
         acceleration_scale: float = 0.3,
         jerk_scale: float = 0.05,
+        cartesian: CartesianLimits | None = None,
     ) -> None:
         if not (math.isfinite(dt) and dt > 0.0):
             raise TrajectoryError(f"dt: {dt!r} is not a positive period [s]")
@@ -70,6 +334,7 @@ class JointTrajectory:
         self.velocity_scale = _scale("velocity_scale", velocity_scale)
         self.acceleration_scale = _scale("acceleration_scale", acceleration_scale)
         self.jerk_scale = _scale("jerk_scale", jerk_scale)
+        self.cartesian = cartesian or CartesianLimits()
         self._otg = ruckig.Ruckig(_DOFS, self.dt)
         self._inp = ruckig.InputParameter(_DOFS)
         self._inp.synchronization = ruckig.Synchronization.Phase
@@ -81,7 +346,7 @@ class JointTrajectory:
         # Two Trajectory buffers: a new segment is calculated into the spare one and swapped in
         # only once it is valid, so a failed retarget leaves the active segment untouched.
         self._buffers = [ruckig.Trajectory(_DOFS), ruckig.Trajectory(_DOFS)]
-        self._active: ruckig.Trajectory | None = None
+        self._active: ruckig.Trajectory | SampledSegment | None = None
         self._k = 0
         self._duration = 0.0
         self._zero = _readonly(np.zeros(_DOFS))
@@ -93,9 +358,10 @@ class JointTrajectory:
 
     @classmethod
     def from_config(cls, cfg: Mapping[str, Any], limits: JointLimits, dt: float = 0.001) -> "JointTrajectory":
-        """From the ``trajectory`` section: velocity_scale, acceleration_scale, jerk_scale."""
+        """From the ``trajectory`` section: velocity_scale, acceleration_scale, jerk_scale, cartesian."""
         t = cfg["trajectory"]
-        return cls(limits, dt, float(t["velocity_scale"]), float(t["acceleration_scale"]), float(t["jerk_scale"]))
+        return cls(limits, dt, float(t["velocity_scale"]), float(t["acceleration_scale"]), float(t["jerk_scale"]),
+                   CartesianLimits.from_config(cfg))
 
     # ------------------------------------------------------------------ state
 
@@ -218,6 +484,82 @@ class JointTrajectory:
         errors as :meth:`plan`, again with the active segment kept.
         """
         self.plan(q_target, velocity_scale)
+
+    def cartesian_segment(
+        self,
+        kinematics: KinematicsSolver,
+        goal: pin.SE3,
+        q_start: np.ndarray | None = None,
+        frame: str | None = None,
+        max_speed: float | None = None,
+        max_acceleration: float | None = None,
+        max_jerk: float | None = None,
+    ) -> SampledSegment:
+        """The straight segment of ``frame`` (the solver's ee_frame, panda_ee, by default) from its
+        pose at ``q_start`` to ``goal`` [panda_link0], not started (see :func:`sample_cartesian`).
+
+        Changes nothing here, so a planning job may compute it while the tick steps the active
+        segment; :meth:`follow` starts it. ``q_start`` defaults to the current desired joints, which
+        must then be at rest. max_speed [m/s], max_acceleration [m/s^2], max_jerk [m/s^3] override
+        the configured linear limits for this segment.
+        """
+        if q_start is None:
+            self._check_at_rest("a straight segment")
+            q_start = self._q_d
+        cart = self.cartesian
+        overrides = {k: float(v) for k, v in (("max_speed", max_speed), ("max_acceleration", max_acceleration),
+                                               ("max_jerk", max_jerk)) if v is not None}
+        if overrides:
+            cart = replace(cart, **overrides)
+        lim = self.limits
+        return sample_cartesian(
+            kinematics, q_start, goal, frame or kinematics.ee_frame, cart, lim,
+            lim.dq_max * self.velocity_scale, lim.ddq_max * self.acceleration_scale, lim.dddq_max * self.jerk_scale, self.dt,
+        )
+
+    def follow(self, segment: SampledSegment) -> float:
+        """Start a precomputed sampled segment; its duration [s].
+
+        The desired state must be at rest at the segment's first sample (the state it was planned
+        from): TrajectoryError otherwise, with the active segment kept.
+        """
+        self._check_at_rest("a straight segment")
+        if not isinstance(segment, SampledSegment):
+            raise TrajectoryError(f"follow: expected a SampledSegment, got {type(segment).__name__}")
+        if abs(segment.dt - self.dt) > 1e-12:
+            raise TrajectoryError(f"follow: the segment is sampled every {segment.dt} s, the trajectory every {self.dt} s")
+        if np.max(np.abs(segment.q[0] - self._q_d)) > 1e-9:
+            raise TrajectoryError("follow: the segment does not start at the current desired joints (planned from another state)")
+        self._target = segment.q[-1]
+        self._k = 0
+        if len(segment.q) < 2:
+            self.reset(self._target)
+            return 0.0
+        self._active = segment
+        self._duration = segment.duration
+        return self._duration
+
+    def plan_cartesian(
+        self,
+        kinematics: KinematicsSolver,
+        goal: pin.SE3,
+        frame: str | None = None,
+        max_speed: float | None = None,
+        max_acceleration: float | None = None,
+        max_jerk: float | None = None,
+    ) -> float:
+        """A straight segment of ``frame`` from the current desired joints (at rest) to ``goal``; its duration [s].
+
+        :meth:`cartesian_segment` then :meth:`follow`; TrajectoryError, with the state kept, when
+        the desired joints are moving or the segment cannot be planned.
+        """
+        return self.follow(self.cartesian_segment(kinematics, goal, None, frame, max_speed, max_acceleration, max_jerk))
+
+    def _check_at_rest(self, what: str) -> None:
+        if not self._initialised:
+            raise TrajectoryError(f"{what} before reset: the start state is unknown")
+        if self._active is not None or np.any(self._dq_d) or np.any(self._ddq_d):
+            raise TrajectoryError(f"{what} must start at rest: the desired joints are moving")
 
     def stop(self) -> float:
         """Brake to rest from the current desired state, jerk-limited, wherever that ends [s to rest].

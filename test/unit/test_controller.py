@@ -56,6 +56,27 @@ class TestTask:
         assert loop.attached is None
         assert loop.robot_profile.translation[2] > 0.05  # left where it was assembled, not dropped on the table
 
+    def test_pre_grasp_and_lift_straight_above_the_grasp_point(self, config):
+        """PRE-GRASP (0.20 m down) and LIFT (0.15 m up) are straight Cartesian segments: the measured
+        end-effector stays within 4 mm of the vertical line through the grasp point (the joint-space
+        lines left it by 35-42 mm) and never goes more than 3 mm below the grasp point."""
+        spec = TaskSpec()
+        loop = make_loop(config, spec)
+        c = loop.controller
+        points = {"PRE_GRASP": [], "LIFT": []}
+        while loop.t < 20.0 and c.state.value not in ("ALIGNMENT", "ERROR"):
+            loop.step()
+            if c.state.value in points:
+                points[c.state.value].append(loop.ee().translation.copy())
+        assert c.state.value == "ALIGNMENT", (loop.states, c.alert)
+        profile = find_scenario("config/scenarios.yaml", "default").robot_profile
+        grasp_point = profile.translation + profile.rotation @ np.array([c.grasp.x_g, 0.0, 0.0])
+        for state, depth in (("PRE_GRASP", 0.20), ("LIFT", 0.15)):
+            P = np.array(points[state])
+            assert np.max(np.linalg.norm(P[:, :2] - grasp_point[:2], axis=1)) < 0.004, state
+            assert P[:, 2].min() > grasp_point[2] - 0.003, state
+            assert P[:, 2].max() - P[:, 2].min() > depth - 0.005, state
+
     @pytest.mark.parametrize("task,t", [("L", 0.0), ("T", 50.0)])
     def test_robot_holds_vertical(self, config, task, t):
         """HumH_RobV: REORIENTATION turns the profile vertical, then it meets the person's horizontal one."""

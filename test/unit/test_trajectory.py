@@ -2,10 +2,11 @@
 and the tool-speed cap checked on the resulting trajectory's Cartesian speed."""
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from hri_assembly_task.config import JointLimits
-from hri_assembly_task.trajectory import JointTrajectory, TrajectoryError, tool_speed_scale
+from hri_assembly_task.trajectory import CartesianLimits, JointTrajectory, TrajectoryError, tool_speed_scale
 
 VS, AS, JS = 0.5, 0.3, 0.05
 DT = 0.001
@@ -286,3 +287,168 @@ class TestStop:
             assert np.all(dq * direction >= -1e-9)
             q_prev, dq_prev = q.copy(), dq.copy()
         assert np.all(dq == 0.0) and tr.done
+
+
+# ---------------------------------------------------------------------- straight Cartesian segments
+
+@pytest.fixture(scope="module")
+def above_grasp(solver, config):
+    """(q, ee pose) at the default scene's APPROACH pose, 0.20 m above the grasp point (Algorithm 1)."""
+    from hri_assembly_task.subtasks import SubtaskExecutor
+    from hri_assembly_task.task import ProfileGeometry, TaskSpec, find_scenario
+
+    sc = find_scenario("config/scenarios.yaml", "default")
+    ex = SubtaskExecutor(solver, config, ProfileGeometry(0.33), ProfileGeometry(0.35))
+    q, pose, _ = ex.init_pick_object(sc.robot_profile, ex.position_grasp(TaskSpec()), sc.robot_start)
+    return q, pose
+
+
+@pytest.fixture
+def ctraj(config, limits, above_grasp):
+    tr = JointTrajectory.from_config(config, limits)
+    tr.reset(above_grasp[0])
+    return tr
+
+
+def line_deviation(P, a, b):
+    """Largest distance [m] of the points P (k x 3) from the segment a-b."""
+    u = (b - a) / np.linalg.norm(b - a)
+    s = np.clip((P - a) @ u, 0.0, np.linalg.norm(b - a))
+    return float(np.max(np.linalg.norm(P - a - np.outer(s, u), axis=1)))
+
+
+def assert_segment_limits(tr, q, v, a):
+    """Every stepped sample within the trajectory's scaled limits; dq and ddq the derivatives of q."""
+    lim = tr.limits
+    assert np.all(q >= lim.q_min) and np.all(q <= lim.q_max)
+    assert np.all(np.abs(v) <= tr.velocity_scale * lim.dq_max + 1e-9)
+    assert np.all(np.abs(a) <= tr.acceleration_scale * lim.ddq_max + 1e-9)
+    assert np.all(np.abs(np.diff(a, axis=0)) / DT <= tr.jerk_scale * lim.dddq_max + 1e-6)
+    # Consistency: the central difference of q is dq, the second difference ddq (to rounding).
+    np.testing.assert_allclose((q[2:] - q[:-2]) / (2 * DT), v[1:-1], atol=1e-9)
+    np.testing.assert_allclose((q[2:] - 2 * q[1:-1] + q[:-2]) / DT**2, a[1:-1], atol=1e-6)
+
+
+class TestCartesian:
+    def test_pre_grasp_is_straight(self, ctraj, solver, above_grasp):
+        """PRE-GRASP (Algorithm 4, 0.20 m down): the desired panda_ee path stays within 1 mm of the
+        vertical line (the joint-space line left it by 42 mm), at most 0.1 m/s, and ends at rest on
+        the goal within 1e-5 m / 1e-4 rad; the joints respect the segment's limits."""
+        _, pose = above_grasp
+        goal = pin.SE3(pose.rotation, pose.translation - np.array([0.0, 0.0, 0.20]))
+        d = ctraj.plan_cartesian(solver, goal)
+        assert 2.0 < d < 3.0 and not ctraj.done
+        q, v, a = run(ctraj)
+        assert ctraj.done and not v[-1].any() and not a[-1].any()
+        np.testing.assert_array_equal(q[-1], ctraj.target)
+        P = np.array([solver.forward_kinematics(qq).translation for qq in q])
+        assert line_deviation(P, pose.translation, goal.translation) < 1e-3
+        speed = np.linalg.norm(np.diff(P, axis=0), axis=1) / DT
+        assert speed.max() <= 0.1 * (1 + 1e-3) and speed.max() > 0.09
+        end = solver.forward_kinematics(q[-1])
+        assert np.linalg.norm(end.translation - goal.translation) < 1e-5
+        assert np.linalg.norm(pin.log3(end.rotation.T @ goal.rotation)) < 1e-4
+        assert_segment_limits(ctraj, q, v, a)
+
+    def test_orientation_slerp(self, ctraj, solver, above_grasp):
+        """A goal 0.1 m away and turned 30 deg about a tilted axis: the orientation follows the
+        slerp (within 1e-4 rad of R_0 exp(s log(R_0^T R_1)) at the sample's own s along the line),
+        the angular speed stays within 0.5 rad/s, and the goal is reached exactly."""
+        _, pose = above_grasp
+        axis = np.array([0.3, -0.2, 1.0]) / np.linalg.norm([0.3, -0.2, 1.0])
+        goal = pin.SE3(pose.rotation @ pin.exp3(np.radians(30.0) * axis), pose.translation + np.array([0.05, 0.05, -0.05]))
+        ctraj.plan_cartesian(solver, goal)
+        q, v, a = run(ctraj)
+        rot = pin.log3(pose.rotation.T @ goal.rotation)
+        dp = goal.translation - pose.translation
+        Ms = [solver.forward_kinematics(qq) for qq in q]
+        for M in Ms:
+            s = float((M.translation - pose.translation) @ dp / (dp @ dp))
+            assert np.linalg.norm(pin.log3((pose.rotation @ pin.exp3(s * rot)).T @ M.rotation)) < 1e-4
+        w = [np.linalg.norm(pin.log3(A.rotation.T @ B.rotation)) / DT for A, B in zip(Ms[:-1], Ms[1:])]
+        assert max(w) <= 0.5 * (1 + 1e-3)
+        assert np.linalg.norm(pin.log3(Ms[-1].rotation.T @ goal.rotation)) < 1e-4
+        assert_segment_limits(ctraj, q, v, a)
+
+    def test_slowed_down_to_the_joint_limits(self, config, limits, solver, above_grasp):
+        """With joint velocities capped at 5 % of Table 4.1, 0.1 m/s would exceed them (the
+        default segment needs 0.23 dq_max): the segment is slowed down in time until it fits, and
+        stays straight; with no retries allowed it is refused, naming the exceeded limit."""
+        from dataclasses import replace
+
+        q0, pose = above_grasp
+        goal = pin.SE3(pose.rotation, pose.translation - np.array([0.0, 0.0, 0.20]))
+        tr = JointTrajectory(limits, DT, 0.05, 0.3, 0.05, CartesianLimits.from_config(config))
+        tr.reset(q0)
+        seg = tr.cartesian_segment(solver, goal)
+        assert seg.time_scale < 0.25 and seg.limits.max_speed < 0.025
+        tr.follow(seg)
+        q, v, a = run(tr)
+        assert_segment_limits(tr, q, v, a)
+        P = np.array([solver.forward_kinematics(qq).translation for qq in q])
+        assert line_deviation(P, pose.translation, goal.translation) < 1e-3
+        tr.reset(q0)
+        tr.cartesian = replace(tr.cartesian, max_retries=0)
+        with pytest.raises(TrajectoryError, match="velocity x"):
+            tr.plan_cartesian(solver, goal)
+        assert tr.done
+
+    def test_out_of_reach_refused(self, ctraj, solver, above_grasp):
+        """A goal 1 m further out (beyond the 855 mm reach): refused with the reason, nothing changes."""
+        q0, pose = above_grasp
+        goal = pin.SE3(pose.rotation, pose.translation + np.array([1.0, 0.0, 0.0]))
+        with pytest.raises(TrajectoryError, match="straight line"):
+            ctraj.plan_cartesian(solver, goal)
+        assert ctraj.done
+        np.testing.assert_array_equal(ctraj.q_d, q0)
+
+    def test_must_start_at_rest(self, ctraj, solver, above_grasp):
+        """While a segment is active, or from a state other than the one it was planned from, a straight
+        segment is refused and the active motion continues unchanged."""
+        q0, pose = above_grasp
+        goal = pin.SE3(pose.rotation, pose.translation - np.array([0.0, 0.0, 0.05]))
+        seg = ctraj.cartesian_segment(solver, goal)
+        ctraj.plan(q0 + 0.05)
+        run(ctraj, 10)
+        with pytest.raises(TrajectoryError, match="rest"):
+            ctraj.plan_cartesian(solver, goal)
+        np.testing.assert_array_equal(ctraj.target, q0 + 0.05)
+        run(ctraj)
+        with pytest.raises(TrajectoryError, match="does not start"):
+            ctraj.follow(seg)
+        assert ctraj.done
+
+    def test_zero_length(self, ctraj, solver, above_grasp):
+        """A goal equal to the start: duration 0, at rest, done."""
+        q0, _ = above_grasp
+        assert ctraj.plan_cartesian(solver, solver.forward_kinematics(q0)) == 0.0
+        assert ctraj.done
+        np.testing.assert_allclose(ctraj.q_d, q0, atol=1e-12)
+
+    def test_stop_path_retarget_on_a_straight_segment(self, ctraj, solver, above_grasp, limits):
+        """With a straight segment active: path() runs from q_d to the target; stop() brakes it to rest
+        continuously and within 1 mm of the line; a joint plan() from mid-segment is continuous."""
+        q0, pose = above_grasp
+        goal = pin.SE3(pose.rotation, pose.translation - np.array([0.0, 0.0, 0.20]))
+        ctraj.plan_cartesian(solver, goal)
+        q1, v1, a1 = run(ctraj, 1200)
+        p = ctraj.path(20)
+        np.testing.assert_allclose(p[0], ctraj.q_d, atol=1e-12)
+        np.testing.assert_array_equal(p[-1], ctraj.target)
+        ctraj.stop()
+        q2, v2, a2 = run(ctraj)
+        q, v = np.vstack((q1, q2[1:])), np.vstack((v1, v2[1:]))
+        assert np.all(np.abs(np.diff(v, axis=0)) <= limits.ddq_max * DT + 1e-9)
+        assert not v[-1].any()
+        P = np.array([solver.forward_kinematics(qq).translation for qq in q])
+        assert line_deviation(P, pose.translation, goal.translation) < 1e-3
+        assert P[-1][2] > goal.translation[2] + 0.01  # stopped short of the goal
+        ctraj.reset(q0)
+        ctraj.plan_cartesian(solver, goal)
+        q1, v1, a1 = run(ctraj, 700)
+        ctraj.plan(q0)
+        q2, v2, a2 = run(ctraj)
+        k = len(q1) - 1
+        v, a = np.vstack((v1, v2[1:])), np.vstack((a1, a2[1:]))
+        assert np.all(np.abs(v[k + 1] - v[k]) <= AS * limits.ddq_max * DT + 1e-9)
+        np.testing.assert_array_equal(q2[-1], q0)
