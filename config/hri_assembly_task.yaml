@@ -144,3 +144,58 @@ gripper:
   timeout_s: 5.0
 gripper_node:
   rate: 100.0                     # feedback polling [Hz]
+
+# The safety layer (issue #7; hri_assembly_task.safety). ISO/TS 15066 and ISO 10218 figures as
+# in docs reference.md; everything marked "ours" is an assumption of this project, not a standard.
+safety:
+  scene:                          # collision scene (safety/scene.py), panda_link0, table top at z = 0
+    table_size: [2.0, 2.0, 0.10]  # [m] a box under the table top, wider than the 0.855 m reach (ours)
+    table_center: [0.0, 0.0, -0.05]   # [m] so its top face is z = 0 (architecture.md, Frames)
+    open_width: 0.085             # [m] finger opening when not holding: the 2F-85's full stroke (Table 4.3)
+    clearance:                    # [m] required signed distance per pair group; negative tolerates penetration
+      table: 0.001                # the open pads end 2.5 mm above the table at the pick (URDF; ours)
+      robot_profile: 0.005        # arm / gripper body vs the robot's profile lying free (ours)
+      fingers_robot_profile: 0.0  # the open fingers straddle it at PRE-GRASP, 32 mm either side (URDF)
+      human_profile: 0.005        # arm / gripper vs the person's profile (ours; the T's fingers pass 10 mm from it)
+      held_profile_table: -0.002  # it lies on the table at the start of LIFT: touching is no collision (ours)
+      held_profile_human_profile: -0.002  # assembled with zero gap (Eq. 5.3); 2 mm of tracking error tolerated (ours)
+      held_profile_arm: 0.005     # the held profile vs links 0-6 (ours)
+      hand: 0.0                   # SSM distances (the protective distance is the margin there)
+      held_profile_hand: 0.0
+  feasibility:                    # safety/feasibility.py
+    joint_margin: 0.05            # [rad] a goal this close to a Table 4.1 position limit is refused (ours, ~3 deg)
+    resolution: 0.01              # [rad] largest joint change between two checked configurations of a path (ours)
+  ssm:                            # speed and separation monitoring, ISO/TS 15066 5.5.4 (safety/ssm.py)
+    human_speed: 1.6              # v_h [m/s], ISO/TS 15066 (from ISO 13855)
+    reaction_time: 0.03           # T_r [s]: OptiTrack latency ~5 ms + a 4 ms frame + ROS ~2 ms + a 1 ms tick, x2.5 (ours)
+    stop_latency: 0.01            # t_0 [s]: the stop starts at the next tick, Ruckig's jerk ramp ~2 ms (ours)
+    stop_deceleration: 2.5        # a_s [m/s^2]: tool deceleration of the jerk-limited stop at Table 4.1's ddq_max, rounded down (ours)
+    intrusion_distance: 0.0       # C [m]: the hand's extent beyond the tracked marker is the sphere below (ours)
+    human_uncertainty: 0.005      # Z_d [m]: OptiTrack 0.2 mm on a tool tip plus the marker's place on the hand (ours)
+    robot_uncertainty: 0.01       # Z_r [m]: the impedance loop's tracking error, 8.3 mm at most (README, closed loop)
+    hand_radius: 0.1              # [m] fingertips ~10 cm from a marker cluster on the back of the hand (ours)
+    hysteresis: 0.05              # [m] a stopped robot starts again only this far beyond S_p(0) (ours)
+    scale_rise_rate: 2.0          # [1/s] the speed scale recovers from 0 to 1 in 0.5 s at the fastest (ours)
+    stop_when_hand_unknown: true  # no tracked hand: stop (the separation cannot be known)
+  pfl:                            # power and force limiting, ISO/TS 15066 5.5.5 (safety/pfl.py)
+    force_threshold: 40.0         # [N] well under the 140 N quasi-static limit for hands; the thesis saw <= ~15 N aligning (ours)
+    release_force: 10.0           # [N] the contact is gone below this ... (ours)
+    filter_time_constant: 0.005   # [s] first-order low-pass on the force magnitude (ours)
+    debounce_time: 0.004          # [s] ... the filtered force must stay over the threshold this long to trip (ours)
+    release_time: 0.5             # [s] ... and under release_force this long to clear (ours)
+    back_off_distance: 0.02       # [m] back off along the approach when tripped (ours)
+    wrench_is_force_on_robot: true  # the sign of O_F_ext_hat_K: true = the force the environment applies to the robot
+    contact_speed: 0.02           # [m/s] guarded approach: speed at contact, ~10x under ISO/TS 15066's bound for 40 N (0.19 m/s)
+    approach_deceleration: 0.25   # [m/s^2] guarded approach: braking toward the contact speed (ours)
+    hand_stiffness: 75000.0       # k [N/m]: ISO/TS 15066 Table A.2, hands and fingers (75 N/mm)
+    hand_mass: 0.6                # m_H [kg]: ISO/TS 15066 Table A.3, hands and fingers
+    robot_effective_mass: 9.2     # m_R [kg]: ISO/TS 15066 A.3.3, M/2 + m_L; links 1-7 16.1 kg (Gaz et al.) + 2F-85 1 kg + profile ~0.2 kg
+  mocap:                          # motion-capture faults (safety/mocap_monitor.py)
+    timeout: 0.1                  # [s] a body not seen for longer is lost (issue #7)
+    max_speed: 3.0                # [m/s] faster than a person moves a hand-held part (ours; ISO 13855's walking speed 1.6, arm 2.0)
+    max_angular_speed_deg: 360.0  # [deg/s] (ours)
+    position_noise: 0.002         # [m] allowance on top, for jitter (~0.05 mm) and tremor (~0.2 mm) (reference.md), x10
+    angle_noise_deg: 1.0          # [deg]
+    rejoin_distance: 0.02         # [m] after a jump, followed again once back within this of where it was (ours)
+    rejoin_angle_deg: 5.0         # [deg]
+    quaternion_tolerance: 0.001   # [-] |q| more than this from 1 is a corrupt sample (tracking.validated_pose)

@@ -227,9 +227,12 @@ def sample_cartesian(
         if bad.size:
             i = int(bad[0])
             k = int(np.flatnonzero((Q[:, i] < limits.q_min[i]) | (Q[:, i] > limits.q_max[i]))[0])
+            w0, w = kinematics.manipulability(q0, frame), kinematics.manipulability(Q[k], frame)
             raise TrajectoryError(
                 f"the straight line to the goal leaves J{i + 1}'s position limits "
                 f"([{limits.q_min[i]:.4f}, {limits.q_max[i]:.4f}]) {100.0 * k / n:.0f} % of the way"
+                + (f" (manipulability {w0:.3f} -> {w:.3f}: it runs into a singularity or the edge of the workspace)"
+                   if w < 0.5 * w0 else "")
             )
         if worst > cartesian.path_tolerance:
             raise TrajectoryError(
