@@ -14,8 +14,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_core  # noqa: E402
 import bench_kinematics  # noqa: E402
+import bench_safety  # noqa: E402
 
-BENCHES = [bench_kinematics, bench_core]
+BENCHES = [bench_kinematics, bench_core, bench_safety]
 
 
 def machine() -> str:

@@ -40,13 +40,15 @@ class FeasibilityResult:
     """The verdict. check: "ok", "ik", "joint_limits" or "collision" (the first that failed);
     reason: for the operator, e.g. "panda_link5 would hit the table (3 mm deep) at 40 % of the
     path"; where: the fraction [0, 1] of the path where it fails (1 = the goal), None if ok or ik;
-    contact: the colliding pair, for collisions; checked: configurations checked [-]."""
+    contact: the worst colliding pair, for collisions; contacts: every pair in collision there,
+    worst first; checked: configurations checked [-]."""
 
     ok: bool
     check: str
     reason: str
     where: float | None = None
     contact: Contact | None = None
+    contacts: tuple[Contact, ...] = ()
     checked: int = 0
 
 
@@ -138,18 +140,19 @@ class FeasibilityChecker:
             return result
         self.scene.set_scene(held_profile, human_profile_pose, robot_profile_pose, finger_opening)
         self.scene.set_groups(set(OBSTACLE_GROUPS) - allowed)
-        contact = self.scene.first_collision(goal)
-        if contact is not None:
-            return FeasibilityResult(False, COLLISION, f"{contact.describe()} at the goal", 1.0, contact, 1)
+        contacts = self.scene.collisions(goal)
+        if contacts:
+            return FeasibilityResult(False, COLLISION, f"{contacts[0].describe()} at the goal", 1.0, contacts[0],
+                                     tuple(contacts), 1)
         if path is None:
             return FeasibilityResult(True, OK, "the goal is feasible", checked=1)
         configs = resample_path(path, self.params.resolution)
         for k, q in enumerate(configs):
-            contact = self.scene.first_collision(q)
-            if contact is not None:
+            contacts = self.scene.collisions(q)
+            if contacts:
                 where = k / max(len(configs) - 1, 1)
-                return FeasibilityResult(False, COLLISION, f"{contact.describe()} at {100.0 * where:.0f} % of the path",
-                                         where, contact, k + 2)
+                return FeasibilityResult(False, COLLISION, f"{contacts[0].describe()} at {100.0 * where:.0f} % of the path",
+                                         where, contacts[0], tuple(contacts), k + 2)
         return FeasibilityResult(True, OK, "the motion is feasible", checked=len(configs) + 1)
 
     def check_goal(

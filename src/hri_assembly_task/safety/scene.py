@@ -297,20 +297,20 @@ class SafetyScene:
 
     # ------------------------------------------------------------------ queries
 
-    def first_collision(self, q: np.ndarray) -> Contact | None:
-        """The first active pair closer than its clearance at arm joints q [rad], or None."""
+    def collisions(self, q: np.ndarray) -> list[Contact]:
+        """The active pairs closer than their clearance at arm joints q [rad], worst first (by how
+        far each is inside its clearance), with their signed distances; [] when clear.
+
+        Collision checks first (stopping at the first hit, the cheap case when clear), then the
+        distances of all active pairs to rank what is hit."""
         if not self._active.any():
-            return None
+            return []
         if not pin.computeCollisions(self.model, self.data, self.geom, self.gdata, self.full_q(q), True):
-            return None
-        for k in np.flatnonzero(self._active):
-            res = self.gdata.collisionResults[int(k)]
-            if res.isCollision():
-                group, i, _, part, obstacle = self._pairs[int(k)]
-                depth = res.getContact(0).penetration_depth if res.numContacts() else 0.0
-                return Contact(group, part, obstacle, float(depth), self.params.clearance[group],
-                               robot_joint=self._robot_joint[i])
-        return None
+            return []
+        d, p1, p2, _, idx = self.distance_arrays(q)
+        margin = np.array([self.params.clearance[self._pairs[k][0]] for k in idx])
+        inside = np.flatnonzero(d < margin)
+        return [self.contact(idx[n], d[n], p1[n], p2[n]) for n in inside[np.argsort((d - margin)[inside])]]
 
     def distance_arrays(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, list[int]]:
         """The active pairs' signed distances (k) [m], nearest points on the robot and on the

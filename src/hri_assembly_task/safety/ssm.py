@@ -2,21 +2,30 @@
 
 The protective separation distance for a robot point moving toward the person at v_r [m/s]:
 
-    S_p(v_r) = v_h (T_r + T_s) + v_r T_r + S_s + C + Z_d + Z_r
+    S_p = v_h (T_r + T_s) + v_r T_r + S_s + C + Z_d + Z_r
 
 with v_h = 1.6 m/s the person's speed, T_r the reaction time (sensing to stop command), T_s and S_s
 the robot's stopping time and distance, C the intrusion distance, Z_d and Z_r the position
-uncertainties of the person and the robot (reference.md). The stopping model is a latency t_0
-followed by a constant deceleration a_s: T_s = t_0 + v_r / a_s, S_s = v_r t_0 + v_r^2 / (2 a_s),
-so S_p is a quadratic in v_r and the largest speed allowed at a separation d is its positive root.
+uncertainties of the person and the robot (reference.md).
+
+The stopping model is the robot's own stop (JointTrajectory.stop: every joint brakes at Table
+4.1's acceleration): a latency t_0, then the braking time t_b = max_i |dq_i| / (k ddq_max_i) of
+the slowest joint to stop, k = ``stop_acceleration_scale``; T_s = t_0 + t_b and, for a point
+slowing down from v_r, S_s = v_r (t_0 + t_b / 2). A tool-speed model (S_s from v_r alone) is not
+enough: an elbow can move fast while the fingertip barely moves, and braking takes the joints' time
+(test_safety_ssm.py checks the model against real stops).
+
+Slowing the robot down by a scale s scales every joint velocity, so v_r = s v and t_b = s t_b^nom,
+and S_p(s) = S_p(0) + s (v_h t_b^nom + v (T_r + t_0)) + s^2 v t_b^nom / 2 is a quadratic in s: the
+largest scale allowed at a separation d is its positive root of S_p(s) = d.
 
 The person is their tracked hand, a sphere; the robot is its links, gripper and held profile
 (safety.scene). For every robot part the separation d_i is the coal distance to the sphere and
 v_i the speed toward the hand of the part's nearest point, from the robot's *nominal* joint
-velocity (the one it has at speed scale 1). The speed scale is the smallest over the parts of
-allowed(d_i) / v_i (at most 1). Below S_p(0), the distance needed even at rest, the robot stops;
-it starts again only once every part is ``hysteresis`` further away, so that it does not chatter,
-and the scale then rises at most at ``scale_rise_rate`` (it falls at once).
+velocity (the one it has at scale 1). The scale is the smallest over the parts (at most 1). Below
+S_p(0), the distance needed even at rest, the robot stops; it starts again only once every part
+is ``hysteresis`` further away, so that it does not chatter, and the scale then rises at most at
+``scale_rise_rate`` (it falls at once).
 """
 
 from __future__ import annotations
@@ -28,6 +37,7 @@ from typing import Any, Mapping
 import numpy as np
 import pinocchio as pin
 
+from ..config import JointLimits
 from ..kinematics import KinematicsSolver
 from ..task import ProfileGeometry
 from .scene import HAND_GROUPS, SafetyError, SafetyScene, check_vector
@@ -35,12 +45,12 @@ from .scene import HAND_GROUPS, SafetyError, SafetyScene, check_vector
 
 @dataclass(frozen=True)
 class SSMParams:
-    """The ``safety.ssm`` section (units in the YAML and in :func:`SSMParams.protective_distance`)."""
+    """The ``safety.ssm`` section (units in the YAML and in :meth:`SSMParams.protective_distance`)."""
 
     human_speed: float
     reaction_time: float
     stop_latency: float
-    stop_deceleration: float
+    stop_acceleration_scale: float
     intrusion_distance: float
     human_uncertainty: float
     robot_uncertainty: float
@@ -64,41 +74,40 @@ class SSMParams:
             if not (math.isfinite(x) and x >= 0.0):
                 raise SafetyError(f"safety.ssm.{k}: {v!r} must be a finite number >= 0")
             values[k] = x
-        if values["stop_deceleration"] <= 0.0:
-            raise SafetyError("safety.ssm.stop_deceleration must be positive")
+        if not 0.0 < values["stop_acceleration_scale"] <= 1.0:
+            raise SafetyError("safety.ssm.stop_acceleration_scale must lie in (0, 1]")
         return cls(**values)
 
-    def stopping_time(self, v_r: float) -> float:
-        """T_s = t_0 + v_r / a_s [s]."""
-        return self.stop_latency + v_r / self.stop_deceleration
+    def stopping_time(self, t_b: float) -> float:
+        """T_s = t_0 + t_b [s] for a braking time t_b [s]."""
+        return self.stop_latency + t_b
 
-    def stopping_distance(self, v_r: float) -> float:
-        """S_s = v_r t_0 + v_r^2 / (2 a_s) [m]."""
-        return v_r * self.stop_latency + v_r * v_r / (2.0 * self.stop_deceleration)
+    def stopping_distance(self, v_r: float, t_b: float) -> float:
+        """S_s = v_r (t_0 + t_b / 2) [m] for a point at v_r [m/s] and a braking time t_b [s]."""
+        return v_r * (self.stop_latency + 0.5 * t_b)
 
-    def protective_distance(self, v_r: float) -> float:
-        """S_p = v_h (T_r + T_s) + v_r T_r + S_s + C + Z_d + Z_r [m] for a robot speed v_r [m/s] toward the person."""
-        return (self.human_speed * (self.reaction_time + self.stopping_time(v_r)) + v_r * self.reaction_time
-                + self.stopping_distance(v_r) + self.intrusion_distance + self.human_uncertainty + self.robot_uncertainty)
+    def protective_distance(self, v_r: float, t_b: float) -> float:
+        """S_p = v_h (T_r + T_s) + v_r T_r + S_s + C + Z_d + Z_r [m] for a robot point moving at
+        v_r [m/s] toward the person, the robot braking in t_b [s]."""
+        return (self.human_speed * (self.reaction_time + self.stopping_time(t_b)) + v_r * self.reaction_time
+                + self.stopping_distance(v_r, t_b) + self.intrusion_distance + self.human_uncertainty
+                + self.robot_uncertainty)
 
-    def allowed_speeds(self, d: np.ndarray) -> np.ndarray:
-        """:meth:`allowed_speed` of every separation in d [m] [m/s]."""
-        c0 = self.protective_distance(0.0) - np.asarray(d, dtype=float)
-        a = 1.0 / (2.0 * self.stop_deceleration)
-        b = self.human_speed / self.stop_deceleration + self.reaction_time + self.stop_latency
-        return np.where(c0 > 0.0, 0.0, (-b + np.sqrt(np.maximum(b * b - 4.0 * a * c0, 0.0))) / (2.0 * a))
+    def scales(self, d: np.ndarray, v_r: np.ndarray, t_b: float) -> np.ndarray:
+        """The largest scales s in [0, 1] with S_p(s v_r, s t_b) <= d, per separation d [m] and
+        nominal speed v_r [m/s], t_b [s] the nominal braking time; 0 where d < S_p(0).
 
-    def allowed_speed(self, d: float) -> float:
-        """The largest v_r >= 0 [m/s] with S_p(v_r) <= d [m]; 0 when even S_p(0) > d.
-
-        S_p(v) = v^2 / (2 a_s) + v (v_h / a_s + T_r + t_0) + S_p(0): the positive root of S_p(v) = d.
+        S_p(s) = a s^2 + b s + S_p(0), a = v_r t_b / 2, b = v_h t_b + v_r (T_r + t_0); s = (-b +
+        sqrt(b^2 + 4 a (d - S_p(0)))) / (2 a), or (d - S_p(0)) / b when a = 0.
         """
-        c0 = self.protective_distance(0.0) - d
-        if c0 > 0.0:
-            return 0.0
-        a = 1.0 / (2.0 * self.stop_deceleration)
-        b = self.human_speed / self.stop_deceleration + self.reaction_time + self.stop_latency
-        return (-b + math.sqrt(b * b - 4.0 * a * c0)) / (2.0 * a)
+        d, v = np.asarray(d, dtype=float), np.asarray(v_r, dtype=float)
+        room = d - self.protective_distance(0.0, 0.0)
+        a = 0.5 * v * t_b
+        b = self.human_speed * t_b + v * (self.reaction_time + self.stop_latency)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            quadratic = 2.0 * room / (b + np.sqrt(b * b + 4.0 * a * np.maximum(room, 0.0)))  # the root, stably
+        s = np.where(b > 0.0, quadratic, np.inf)
+        return np.where(room < 0.0, 0.0, np.minimum(s, 1.0))
 
 
 @dataclass(frozen=True)
@@ -106,17 +115,16 @@ class SSMStatus:
     """One update's result.
 
     distance: the smallest separation between the robot and the hand sphere [m] (inf: no hand);
-    protective_distance: S_p at the limiting part's speed [m]; robot_speed: that part's nominal
-    speed toward the hand [m/s]; allowed_speed: the speed S_p allows it at its separation [m/s];
-    scale: the speed scale in [0, 1] to apply; stopped: below S_p(0) (with hysteresis);
-    closest: the robot part nearest the hand ("panda_link7", "held_profile", "" if no hand);
-    reason: for the operator.
+    protective_distance: S_p the limiting part needs at the nominal speed [m]; robot_speed: that
+    part's nominal speed toward the hand [m/s]; braking_time: the nominal t_b [s]; scale: the
+    speed scale in [0, 1] to apply; stopped: below S_p(0) (with hysteresis); closest: the robot
+    part nearest the hand ("panda_link7", "held_profile", "" if no hand); reason: for the operator.
     """
 
     distance: float
     protective_distance: float
     robot_speed: float
-    allowed_speed: float
+    braking_time: float
     scale: float
     stopped: bool
     closest: str
@@ -128,7 +136,7 @@ class SpeedSeparationMonitor:
 
     Args:
         kinematics: the robot's KinematicsSolver.
-        config: the package configuration (``safety.scene``, ``safety.ssm``).
+        config: the package configuration (``robot.limits``, ``safety.scene``, ``safety.ssm``).
         robot_profile, human_profile: the profiles' dimensions [m].
     """
 
@@ -141,6 +149,7 @@ class SpeedSeparationMonitor:
     ) -> None:
         self.params = SSMParams.from_config(config)
         self.kinematics = kinematics
+        self._brake = JointLimits.from_config(config).ddq_max * self.params.stop_acceleration_scale
         self.scene = SafetyScene(kinematics, config, robot_profile, human_profile, hand_radius=self.params.hand_radius)
         self.scene.set_groups(HAND_GROUPS)
         model = self.scene.model
@@ -162,6 +171,10 @@ class SpeedSeparationMonitor:
     def stopped(self) -> bool:
         return self._stopped
 
+    def braking_time(self, dq: np.ndarray) -> float:
+        """t_b = max_i |dq_i| / (k ddq_max_i) [s] for joint velocities dq [rad/s]."""
+        return float(np.max(np.abs(dq) / self._brake))
+
     def update(
         self,
         hand_position: np.ndarray | None,
@@ -171,10 +184,10 @@ class SpeedSeparationMonitor:
         held_profile: pin.SE3 | None = None,
         finger_opening: float | None = None,
     ) -> SSMStatus:
-        """The speed scale for the robot at joints q [rad] moving at dq_nominal [rad/s] (its speed at
-        scale 1), the hand's centre at hand_position [m, panda_link0] (None: not tracked), at time t [s].
-
-        held_profile: the held profile's pose in panda_ee (ee_T_profile), None if nothing is held.
+        """The speed scale for the robot at joints q [rad] moving at dq_nominal [rad/s] (its velocity
+        at scale 1), the hand's centre at hand_position [m, panda_link0] (None: not tracked), at
+        time t [s]. held_profile: the held profile's pose in panda_ee (ee_T_profile), None if
+        nothing is held; finger_opening [m] as for SafetyScene.set_scene.
         """
         P = self.params
         qv = self.kinematics.check_q(q, "q")
@@ -183,12 +196,13 @@ class SpeedSeparationMonitor:
             raise SafetyError(f"t: {t!r} is not a time [s]")
         dt = 0.0 if self._t is None else max(t - self._t, 0.0)
         self._t = t
-        sp0 = P.protective_distance(0.0)
+        t_b = self.braking_time(dqv)
+        sp0 = P.protective_distance(0.0, 0.0)
         if hand_position is None:
             if P.stop_when_hand_unknown:
                 self._stopped, self._scale = True, 0.0
-                return SSMStatus(math.inf, sp0, 0.0, 0.0, 0.0, True, "", "the person's hand is not tracked: stopped")
-            return self._rise(dt, 1.0, math.inf, sp0, 0.0, math.inf, "", "the person's hand is not tracked: not monitored")
+                return SSMStatus(math.inf, sp0, 0.0, t_b, 0.0, True, "", "the person's hand is not tracked: stopped")
+            return self._rise(dt, 1.0, math.inf, sp0, 0.0, t_b, "", "the person's hand is not tracked: not monitored")
         hand = check_vector(hand_position, 3, "hand_position")
         self.scene.set_scene(held_profile=held_profile, finger_opening=finger_opening, hand_position=hand)
         d, p_robot, p_hand, joints, pairs = self.scene.distance_arrays(qv)
@@ -197,11 +211,10 @@ class SpeedSeparationMonitor:
         resume = sp0 + (P.hysteresis if self._stopped else 0.0)
         if d_min < resume:
             self._stopped, self._scale = True, 0.0
-            return SSMStatus(d_min, sp0, 0.0, 0.0, 0.0, True, closest,
+            return SSMStatus(d_min, sp0, 0.0, t_b, 0.0, True, closest,
                              f"{closest} is {1000.0 * d_min:.0f} mm from the person's hand, "
                              f"under the {1000.0 * resume:.0f} mm needed: stopped")
         self._stopped = False
-        allowed = P.allowed_speeds(d)
         # The speed toward the hand of each part's nearest point p: v = v_0 + w x p, (v_0, w) the
         # twist of the part's body in the world frame, J_world dq over the joints supporting it.
         model, data = self.scene.model, self.scene.data
@@ -219,16 +232,16 @@ class SpeedSeparationMonitor:
         toward[touching] = hand - p_robot[touching]
         n[touching] = np.linalg.norm(toward[touching], axis=1)
         v_dir = np.maximum(0.0, np.einsum("ij,ij->i", v_point, toward) / np.maximum(n, 1e-9))
-        scales = np.where(v_dir <= allowed, 1.0, allowed / np.maximum(v_dir, 1e-12))
+        scales = P.scales(d, v_dir, t_b)
         k = int(np.lexsort((d, scales))[0])  # the smallest scale, the nearest part among equals
         scale, part = float(scales[k]), self.scene.contact(pairs[k], d[k]).robot_part
         reason = ("clear of the person's hand" if scale >= 1.0 else
                   f"{part} is {1000.0 * d[k]:.0f} mm from the person's hand: slowed to {100.0 * scale:.0f} %")
-        return self._rise(dt, scale, d_min, P.protective_distance(float(v_dir[k])), float(v_dir[k]), float(allowed[k]),
+        return self._rise(dt, scale, d_min, P.protective_distance(float(v_dir[k]), t_b), float(v_dir[k]), t_b,
                           closest, reason)
 
-    def _rise(self, dt: float, target: float, d: float, sp: float, v: float, allowed: float, closest: str,
+    def _rise(self, dt: float, target: float, d: float, sp: float, v: float, t_b: float, closest: str,
               reason: str) -> SSMStatus:
         """Falls at once, rises at most scale_rise_rate [1/s]."""
         self._scale = min(target, self._scale + self.params.scale_rise_rate * dt)
-        return SSMStatus(d, sp, v, allowed, self._scale, False, closest, reason)
+        return SSMStatus(d, sp, v, t_b, self._scale, False, closest, reason)
