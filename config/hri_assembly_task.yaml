@@ -76,7 +76,8 @@ trajectory:
     max_angular_speed: 0.5        # [rad/s]
     max_angular_acceleration: 2.5 # [rad/s^2]
     max_angular_jerk: 25.0        # [rad/s^3]
-    path_tolerance: 1.0e-4        # [m] a sample farther off the line (position + 0.1 m x angle) is a singularity (ours)
+    path_tolerance: 1.0e-4        # [m] a sample farther off the line means a singularity on the way (ours; the IK's 1e-4 m)
+    path_tolerance_angle: 1.0e-3  # [rad] ... or farther off the slerp (ours; the IK's 1e-3 rad)
     max_retries: 4                # [-] slow-downs tried when a joint limit is exceeded
     retry_margin: 0.9             # [-] each slow-down aims 10 % under the limit that was exceeded
 

@@ -65,9 +65,9 @@ class CartesianLimits:
 
     max_speed [m/s], max_acceleration [m/s^2], max_jerk [m/s^3] bound the end-effector origin's
     motion along the line; max_angular_speed [rad/s], max_angular_acceleration [rad/s^2],
-    max_angular_jerk [rad/s^3] the rotation about the slerp's fixed axis. path_tolerance [m]: the
-    largest distance of a sample's pose from the line (the differential IK's residual; a larger one
-    means a singularity). max_retries: how often the segment is slowed down when a joint limit is
+    max_angular_jerk [rad/s^3] the rotation about the slerp's fixed axis. path_tolerance [m],
+    path_tolerance_angle [rad]: the largest distance / angle of a sample's pose from the line and
+    the slerp (the differential IK's residual; a larger one means a singularity). max_retries: how often the segment is slowed down when a joint limit is
     exceeded; retry_margin in (0, 1): the extra slow-down of each retry.
     """
 
@@ -78,6 +78,7 @@ class CartesianLimits:
     max_angular_acceleration: float = 2.5
     max_angular_jerk: float = 25.0
     path_tolerance: float = 1.0e-4
+    path_tolerance_angle: float = 1.0e-3
     max_retries: int = 4
     retry_margin: float = 0.9
 
@@ -175,7 +176,7 @@ def sample_cartesian(
     segment planned again, at most ``max_retries`` times.
 
     TrajectoryError when a sample would leave the position limits (Table 4.1), a sample's pose is
-    more than path_tolerance off the line (a singularity on the way), the goal is not reached
+    more than the path tolerances off the line (a singularity on the way), the goal is not reached
     exactly, or the joint limits still fail after the retries.
     """
     t0 = time.perf_counter()
@@ -221,23 +222,24 @@ def sample_cartesian(
             J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
             M = data.oMf[fid]
             Q[k], P[k], R[k] = q, M.translation, M.rotation
-        cos_err = (np.einsum("kij,kij->k", R_t, R) - 1.0) / 2.0
-        worst = float(np.max(np.linalg.norm(P_t - P, axis=1) + _LEVER * np.arccos(np.clip(cos_err, -1.0, 1.0))))
+        off_line = float(np.max(np.linalg.norm(P_t - P, axis=1)))
+        off_slerp = float(np.max(np.arccos(np.clip((np.einsum("kij,kij->k", R_t, R) - 1.0) / 2.0, -1.0, 1.0))))
         bad = np.flatnonzero(((Q < limits.q_min) | (Q > limits.q_max)).any(axis=0))
         if bad.size:
             i = int(bad[0])
             k = int(np.flatnonzero((Q[:, i] < limits.q_min[i]) | (Q[:, i] > limits.q_max[i]))[0])
-            w0, w = kinematics.manipulability(q0, frame), kinematics.manipulability(Q[k], frame)
+            w0, w = _manipulability(model, data, fid, q0), _manipulability(model, data, fid, Q[k])
             raise TrajectoryError(
                 f"the straight line to the goal leaves J{i + 1}'s position limits "
                 f"([{limits.q_min[i]:.4f}, {limits.q_max[i]:.4f}]) {100.0 * k / n:.0f} % of the way"
                 + (f" (manipulability {w0:.3f} -> {w:.3f}: it runs into a singularity or the edge of the workspace)"
                    if w < 0.5 * w0 else "")
             )
-        if worst > cartesian.path_tolerance:
+        if off_line > cartesian.path_tolerance or off_slerp > cartesian.path_tolerance_angle:
             raise TrajectoryError(
-                f"the arm cannot follow the straight line to the goal (a sample {1000.0 * worst:.2f} mm off it, "
-                f"at most {1000.0 * cartesian.path_tolerance:.2f} mm): a singularity on the way"
+                f"the arm cannot follow the straight line to the goal (a sample {1000.0 * off_line:.2f} mm / "
+                f"{math.degrees(off_slerp):.2f} deg off it, at most {1000.0 * cartesian.path_tolerance:.2f} mm / "
+                f"{math.degrees(cartesian.path_tolerance_angle):.2f} deg): a singularity on the way"
             )
         Q[n] = _polish(kinematics, model, data, fid, Q[n], goal, limits)
         dQ = np.zeros_like(Q)
@@ -266,9 +268,10 @@ def sample_cartesian(
     )
 
 
-#: Lever arm [m] turning a rotation error into a distance, for the path tolerance: a point 0.1 m
-#: from the fingertip (about the half-length of the profile the gripper holds).
-_LEVER = 0.1
+def _manipulability(model: pin.Model, data: pin.Data, fid: int, q: np.ndarray) -> float:
+    """sqrt(det(J J^T)) of frame ``fid`` at q, on the caller's own data (thread-safe in a job)."""
+    J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL)
+    return float(np.sqrt(max(np.linalg.det(J @ J.T), 0.0)))
 
 
 def _path_profile(cart: CartesianLimits, length: float, angle: float, dt: float) -> ruckig.Trajectory:
