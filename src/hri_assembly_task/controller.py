@@ -116,8 +116,10 @@ class Controller:
         self.dt = float(c["dt"])
         self.limits = JointLimits.from_config(config)
         self.kin = kinematics or KinematicsSolver(config=config)
+        # Planning jobs run on another thread: they get a solver (Pinocchio model and data) of their own.
+        self.plan_kin = KinematicsSolver(self.kin.urdf_path, config=config, ee_frame=self.kin.ee_frame)
         self.robot_geom, self.human_geom = profiles_from_config(config)
-        self.executor = SubtaskExecutor(self.kin, config, self.robot_geom, self.human_geom)
+        self.executor = SubtaskExecutor(self.plan_kin, config, self.robot_geom, self.human_geom)
         self.traj = JointTrajectory.from_config(config, self.limits, self.dt)
         self.tool_speed_near_person = float(config["trajectory"]["tool_speed_near_person"])
         self.impedance = JointImpedanceController.from_config(config, self.limits, self.dt)
@@ -408,26 +410,42 @@ class Controller:
             return None
         return entry[1]
 
-    def _plan_segment(self, what: str, pose_fn: Callable[[], pin.SE3], posture: bool,
-                      near_person: bool = False, cartesian: bool = False) -> None:
+    def _plan_segment(self, what: str, pose_fn: Callable[[], pin.SE3 | list[pin.SE3]], posture: bool,
+                      near_person: bool = False, cartesian: bool = False, joint_fallback: bool = False) -> None:
         """Submit IK for the pose ``pose_fn`` builds; on success start an offline segment to it,
         at the reduced tool speed when ``near_person``.
 
         ``cartesian``: a straight end-effector segment to the pose instead (PRE-GRASP, LIFT,
-        RETREAT), its joints by differential IK from the desired joints, which are at rest here
-        (the previous segment has finished); ``posture`` does not apply to it.
+        REORIENTATION, RETREAT), its joints by differential IK from the desired joints, which are
+        at rest here (the previous segment has finished); ``posture`` does not apply to it; with a
+        list of poses, the first that can be reached in a straight line; with ``joint_fallback``, a
+        joint-space segment to the first pose when none can.
         """
         seed = self.traj.q_d.copy()
 
         if cartesian:
             speed = min(self.traj.cartesian.max_speed, self.tool_speed_near_person) if near_person else None
 
-            def cartesian_job() -> tuple[pin.SE3, SampledSegment]:
-                pose = pose_fn()
-                return pose, self.traj.cartesian_segment(self.kin, pose, seed, max_speed=speed)
+            def cartesian_job() -> tuple[pin.SE3, SampledSegment | np.ndarray | None]:
+                poses = pose_fn()
+                poses = poses if isinstance(poses, list) else [poses]
+                error: TrajectoryError | None = None
+                for pose in poses:
+                    try:
+                        return pose, self.traj.cartesian_segment(self.plan_kin, pose, seed, max_speed=speed)
+                    except TrajectoryError as e:
+                        error = e
+                if joint_fallback:
+                    # No straight line within the joint limits: a joint-space segment to the first pose.
+                    return poses[0], self.executor.solve(poses[0], seed, posture=posture)
+                assert error is not None
+                raise error
 
-            def cartesian_done(result: tuple[pin.SE3, SampledSegment]) -> None:
+            def cartesian_done(result: tuple[pin.SE3, SampledSegment | np.ndarray | None]) -> None:
                 pose, segment = result
+                if segment is None:
+                    self._error(f"no inverse kinematics solution for the {what} pose")
+                    return
                 self._start_segment(what, pose, segment, None)
 
             self._submit(f"planning the straight {what} segment", cartesian_job, cartesian_done)
@@ -544,7 +562,10 @@ class Controller:
                 return
             ee = self._planned_ee()
             spec = self.spec
-            self._plan_segment("reorientation", lambda: self.executor.vertical_pose(profile, ee, spec), posture=True)
+            # Straight (position on a line, orientation by slerp): a joint-space swing of the
+            # 330 mm profile to vertical dips its end into the table.
+            self._plan_segment("reorientation", lambda: self.executor.vertical_pose(profile, ee, spec), posture=True,
+                               cartesian=True, joint_fallback=True)
         elif self._segment_finished():
             self._enter(State.ALIGNMENT)
 
@@ -672,7 +693,7 @@ class Controller:
         spec, grasp, approach, ee_T_profile = self.spec, self.grasp, self.approach, self.ee_T_profile
 
         def job() -> tuple[np.ndarray | None, pin.SE3, float | None]:
-            cands = self.executor.align_candidates(human, self.kin.forward_kinematics(seed), grasp, spec)
+            cands = self.executor.align_candidates(human, self.plan_kin.forward_kinematics(seed), grasp, spec)
             cand = next(c for c in cands if c.approach == approach)
             if ee_T_profile is not None:
                 cand = replace(cand, ee_pose=cand.robot_profile_pose * ee_T_profile.inverse())
@@ -699,7 +720,7 @@ class Controller:
         self._submit("retargeting", job, done)
 
     def _tool_scale(self, q_from: np.ndarray, q_target: np.ndarray) -> float:
-        return tool_speed_scale(self.kin, q_from, q_target, self.tool_speed_near_person, self.limits.dq_max)
+        return tool_speed_scale(self.plan_kin, q_from, q_target, self.tool_speed_near_person, self.limits.dq_max)
 
     def _release(self) -> None:
         if not self._segment_planned:
@@ -712,7 +733,7 @@ class Controller:
         # Back out along the approach axis, clear of the assembled profiles.
         if not self._segment_planned:
             ee = self._planned_ee()
-            self._plan_segment("retreat", lambda: self.executor.retreat_pose(ee), posture=False, near_person=True,
+            self._plan_segment("retreat", lambda: self.executor.retreat_poses(ee), posture=False, near_person=True,
                                cartesian=True)
         elif self._segment_finished():
             self._enter(State.DONE)

@@ -208,13 +208,21 @@ class SubtaskExecutor:
         T = _check_pose(ee_current, "ee_current")
         return pin.SE3(T.rotation.copy(), T.translation + self.params.lift_height * _Z)
 
-    def retreat_pose(self, ee_current: pin.SE3) -> pin.SE3:
-        """Back by ``retreat_distance`` [m] along -z_ee (away from the released profile), same orientation.
+    def retreat_poses(self, ee_current: pin.SE3) -> list[pin.SE3]:
+        """Where to back away to once the gripper opened, best first, each ``retreat_distance`` [m]
+        from ``ee_current``, same orientation: back along -z_ee (out of the released profile), then
+        back and up, then straight up (the open fingers slide along the profile they released).
 
-        Not in the thesis, which ends at ASSEMBLY; issue #4 has the robot retreat once the gripper opens.
+        Not in the thesis, which ends at ASSEMBLY; issue #4 has the robot retreat once the gripper
+        opens. Backing along -z_ee can leave the workspace when the gripper points outward (the
+        robot holding the vertical profile); the caller takes the first it can reach.
         """
         T = _check_pose(ee_current, "ee_current")
-        return pin.SE3(T.rotation.copy(), T.translation - self.params.retreat_distance * T.rotation[:, 2])
+        back, up = -T.rotation[:, 2], np.array([0.0, 0.0, 1.0])
+        diagonal = back + up
+        directions = [back, diagonal / np.linalg.norm(diagonal) if np.linalg.norm(diagonal) > 1e-6 else up, up]
+        d = self.params.retreat_distance
+        return [pin.SE3(T.rotation.copy(), T.translation + d * u) for u in directions]
 
     # ------------------------------------------------------------------ REORIENTATION (Algorithm 6)
 

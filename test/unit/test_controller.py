@@ -84,6 +84,8 @@ class TestTask:
         loop = make_loop(config, spec, HORIZONTAL)
         assemble(loop, spec, JointLimits.from_config(config))
         assert "REORIENTATION" in loop.states
+        loop.controller.command("assembly_done")
+        assert loop.run_until("DONE", 15.0), (loop.states, loop.controller.alert)
 
     def test_follows_the_person_on_every_frame(self, config):
         """In ASSEMBLY the target follows the person's slow motion: 2 cm over 2 s is tracked to within 2 mm,

@@ -154,9 +154,20 @@ class TestPreGraspLift:
         np.testing.assert_allclose(lift.rotation, ready_ee.rotation)
 
     def test_retreat(self, ex):
-        """Retreat: 0.10 m back along -z_ee (here z_ee = -z_world, so up)."""
+        """Retreat: 0.10 m back along -z_ee first (here z_ee = -z_world, so up; the others coincide)."""
         T = pin.SE3(np.diag([1.0, -1.0, -1.0]), np.array([0.4, 0.0, 0.1]))
-        np.testing.assert_allclose(ex.retreat_pose(T).translation, [0.4, 0.0, 0.2], atol=1e-12)
+        for pose in ex.retreat_poses(T):
+            np.testing.assert_allclose(pose.translation, [0.4, 0.0, 0.2], atol=1e-12)
+            np.testing.assert_allclose(pose.rotation, T.rotation)
+
+    def test_retreat_horizontal_gripper(self, ex):
+        """A horizontal gripper (z_ee = +x): back along -x, then back and up at 45 deg, then up; 0.10 m each."""
+        R = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+        T = pin.SE3(R, np.array([0.5, 0.0, 0.3]))
+        back, diag, up = (p.translation - T.translation for p in ex.retreat_poses(T))
+        np.testing.assert_allclose(back, [-0.1, 0.0, 0.0], atol=1e-12)
+        np.testing.assert_allclose(diag, [-0.1 / np.sqrt(2), 0.0, 0.1 / np.sqrt(2)], atol=1e-12)
+        np.testing.assert_allclose(up, [0.0, 0.0, 0.1], atol=1e-12)
 
 
 def lifted(ex, ready_ee, profile, spec):
