@@ -18,6 +18,7 @@ add_message_files(
   FrankaState.msg
   GripperStatus.msg
   SimGroundTruth.msg
+  FaultInjection.msg
 )
 
 add_service_files(

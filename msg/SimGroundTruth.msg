@@ -8,3 +8,6 @@ float64 profile_contact_force_n      # normal force between the two profiles now
 float64 profile_contact_force_max_n  # largest such force since the previous message [N]
 float64 arm_contact_force_max_n      # largest contact force on arm or gripper from anything but the held profile, since the previous message [N]
 float64 robot_profile_slip_mm        # displacement of the held profile relative to the pads since the grasp closed [mm]
+float64 robot_profile_slip_deg       # its rotation relative to the pads since the grasp closed [deg]
+bool robot_profile_grasped           # the gripper holds the robot-held profile (both pads on it, object detected)
+float64 human_hand_force_n           # force the person's hand holds the human-held profile with (the soft weld) [N]

@@ -1,0 +1,29 @@
+<launch>
+  <!-- franka_sim on its own: the MuJoCo stand-in for the Panda (franka_ros' topics), the Robotiq
+       2F-85, OptiTrack and the person; robot_state_publisher for RViz; the motion-capture
+       calibration as static tf (world -> panda_base_OptiTrack -> panda_link0). -->
+  <arg name="lockstep" default="true" doc="integrate step k only once the command answering sample k arrived (false: real time)"/>
+  <arg name="real_time_factor" default="1.0" doc="real time only: sim time per wall time; 0 = as fast as possible"/>
+  <arg name="seed" default="-1" doc="RNG seed (noise, occlusion, tremor, drift); -1 = the scenario's"/>
+  <arg name="scenario" default="default" doc="name of the start scene in scenario_file"/>
+  <arg name="scenario_file" default="$(find hri_assembly_task)/config/scenarios.yaml" doc="scenario / experiment file"/>
+  <arg name="viewer" default="false" doc="open MuJoCo's viewer (needs a display)"/>
+  <arg name="config" default="$(find hri_assembly_task)/config/hri_assembly_task.yaml" doc="the package configuration"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <rosparam command="load" file="$(arg config)" ns="/hri_assembly_task"/>
+  <param name="robot_description" textfile="$(find hri_assembly_task)/robots/panda_robotiq.urdf"/>
+
+  <node pkg="hri_assembly_task" type="franka_sim_node" name="franka_sim" output="screen" required="true">
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="scenario_file" value="$(arg scenario_file)"/>
+    <param name="viewer" value="$(arg viewer)"/>
+  </node>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <remap from="joint_states" to="/franka_state_controller/joint_states"/>
+  </node>
+  <node pkg="hri_assembly_task" type="mocap_calibration_tf" name="mocap_calibration_tf"/>
+</launch>

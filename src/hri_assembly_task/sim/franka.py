@@ -1,0 +1,342 @@
+"""The Panda as franka_ros shows it, on the MuJoCo scene: commands in, robot state out.
+
+What the real robot does and this class reproduces:
+
+- An effort command is gravity-free: the robot adds g(q) of arm and gripper itself (MuJoCo's
+  gravity compensation through the actuators, see scene.py) and, once the gripper holds a profile,
+  of that load (``load_compensation``, like franka's setLoad with the known part).
+- A joint position command goes to the robot's own joint controller (franka's
+  PositionJointInterface), here a stiff joint impedance.
+- The robot checks its limits (thesis Table 4.1): a torque command beyond tau_max, a torque rate
+  beyond 1000 Nm/s, a non-finite value, a position command beyond the limits or faster than
+  dq_max, a measured joint velocity beyond dq_max or a position beyond the limits: the robot stops
+  with a reflex error (libfranka's names), the brakes hold the arm and every further command is
+  ignored until error recovery.
+- Without a controller (idle), after a reflex and when the watchdog fires, the brakes hold the arm
+  where it is.
+- The estimated external torque and wrench come from the contact forces MuJoCo computes on the
+  robot, never from the command: tau_ext_hat = -J_c^T f_c (franka's sign: what the robot exerts on
+  the environment), minus the modelled load, and O_F_ext_hat_K = (J J^T)^-1 J tau_ext_hat with
+  the zero Jacobian J of panda_ee in panda_link0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import IntEnum
+from typing import Any, Mapping
+
+import mujoco
+import numpy as np
+
+from ..config import JointLimits
+from .scene import ROBOT_PROFILE, Scene
+
+
+class RobotMode(IntEnum):
+    """FrankaState.robot_mode (ROBOT_MODE_*)."""
+
+    IDLE = 0      # no controller yet (or after recovery): brakes on
+    MOVE = 1      # commands are applied
+    REFLEX = 2    # a limit was violated: brakes on until error recovery
+    HOLD = 3      # the watchdog fired (no commands): brakes on until error recovery
+
+
+class CommandKind(IntEnum):
+    EFFORT = 0
+    POSITION = 1
+
+
+@dataclass
+class Command:
+    """One command answering a sample: ``values`` are 7 torques [Nm] (effort, gravity-free) or
+    7 positions [rad] (position, with optional ``velocity`` [rad/s]); ``stamp_ns`` the sample's time."""
+
+    kind: CommandKind
+    stamp_ns: int
+    values: np.ndarray
+    velocity: np.ndarray | None = None
+    error: str = ""   # set when the message itself was malformed (wrong length, unknown joints)
+
+
+@dataclass
+class FrankaSample:
+    """The robot state at one sample (FrankaState.msg); arrays are reused from step to step."""
+
+    q: np.ndarray
+    dq: np.ndarray
+    tau_J: np.ndarray
+    tau_J_d: np.ndarray
+    tau_ext: np.ndarray
+    O_T_EE: np.ndarray          # 4x4
+    O_F_ext: np.ndarray         # 6
+    finger_q: np.ndarray        # 2
+    finger_dq: np.ndarray       # 2
+
+
+class FrankaEmulator:
+    """Commands, limits, reflexes, brakes and the robot state of the emulated Panda.
+
+    Args:
+        scene: the compiled scene.
+        config: the package configuration (``robot.limits``, ``franka_sim``).
+    """
+
+    def __init__(self, scene: Scene, config: Mapping[str, Any]) -> None:
+        self.scene = scene
+        self.model = scene.model
+        sim = config["franka_sim"]
+        self.limits = JointLimits.from_config(config)
+        self.dt = float(self.model.opt.timestep)
+        self.watchdog_ns = int(round(float(sim.get("watchdog", {}).get("timeout_s", 0.02)) * 1e9))
+        pc = sim.get("position_controller", {})
+        self.kp = np.asarray(pc.get("stiffness", [3000.0] * 7), dtype=float)
+        self.kd = np.asarray(pc.get("damping", [100.0] * 7), dtype=float)
+        refl = sim.get("reflexes", {})
+        self.check_velocity = bool(refl.get("joint_velocity", True))
+        self.check_position = bool(refl.get("joint_position", True))
+        self.position_tol = float(refl.get("position_tolerance", 0.002))
+        # Checked bounds; a disabled reflex gets bounds that never trip.
+        self._q_low = self.limits.q_min - self.position_tol if self.check_position else np.full(7, -np.inf)
+        self._q_high = self.limits.q_max + self.position_tol if self.check_position else np.full(7, np.inf)
+        self.load_compensation = bool(sim.get("load_compensation", True))
+        self.mode = RobotMode.IDLE
+        self.errors = ""
+        self.faults: list[str] = []          # every reflex / watchdog message, for the node to publish
+        self.last_command_ns: int | None = None
+        self.missed_commands = 0             # steps in MOVE without a fresh command (real time)
+        self.ignored_commands = 0            # commands received while not in MOVE
+        self._tau_prev = np.zeros(7)         # last applied gravity-free torque [Nm]
+        # The largest torque change per step [Nm], with a rounding allowance for a controller that
+        # rate-limits to exactly 1 Nm per 1 ms sample.
+        self._dtau_step = self.limits.dtau_max * self.dt * (1.0 + 1e-9) + 1e-12
+        self._qd_prev: np.ndarray | None = None
+        self._last: Command | None = None
+        self._ctrl = np.zeros(7)
+        self._tau_load = np.zeros(7)
+        self._load_point_ee: np.ndarray | None = None   # held load's centre of mass in panda_ee [m]
+        self._jacp = np.zeros((3, self.model.nv))
+        self._jac = np.zeros((6, self.model.nv))
+        # (J J^T + lambda I)^-1: a tiny damping keeps the wrench finite at a singularity.
+        self._wrench_damping = 1e-9 * np.eye(6)
+        self._tau_contact = np.zeros(7)
+        n = 7
+        self.sample = FrankaSample(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
+                                   np.eye(4), np.zeros(6), np.zeros(2), np.zeros(2))
+
+    # ------------------------------------------------------------------ modes
+
+    def engage_brakes(self, data: mujoco.MjData) -> None:
+        """Hold every arm joint where it is now (joint equality constraints)."""
+        s = self.scene
+        q = data.qpos[s.arm_qpos_adr]
+        for i, eq in enumerate(s.brake_eq):
+            self.model.eq_data[eq, 0] = q[i]
+        data.eq_active[s.brake_eq] = 1
+        self._ctrl[:] = 0.0
+        data.ctrl[s.arm_ctrl] = 0.0
+
+    def release_brakes(self, data: mujoco.MjData) -> None:
+        data.eq_active[self.scene.brake_eq] = 0
+
+    def fault(self, data: mujoco.MjData, reason: str, mode: RobotMode = RobotMode.REFLEX) -> None:
+        """Stop: latch the error, brakes on, commands ignored until :meth:`recover`."""
+        if self.mode in (RobotMode.REFLEX, RobotMode.HOLD):
+            return
+        self.mode = mode
+        self.errors = reason
+        self.faults.append(reason)
+        self.engage_brakes(data)
+
+    def recover(self) -> tuple[bool, str]:
+        """Error recovery (franka_msgs' ErrorRecovery): back to idle, brakes on until the next command."""
+        if self.mode not in (RobotMode.REFLEX, RobotMode.HOLD):
+            return True, "no error to recover from"
+        cleared = self.errors
+        self.mode = RobotMode.IDLE
+        self.errors = ""
+        return True, f"recovered from: {cleared}"
+
+    # ------------------------------------------------------------------ commands
+
+    def apply(self, data: mujoco.MjData, cmd: Command | None, t_ns: int) -> None:
+        """Turn the command answering sample t_ns (None: none arrived) into actuator torques."""
+        if cmd is not None and self.mode in (RobotMode.REFLEX, RobotMode.HOLD):
+            self.ignored_commands += 1
+            cmd = None
+        if cmd is not None:
+            if self.mode == RobotMode.IDLE:
+                self._start(data, cmd)
+            self.last_command_ns = t_ns
+            self._last = cmd
+        elif self.mode == RobotMode.MOVE:
+            self.missed_commands += 1
+            if self.last_command_ns is not None and t_ns - self.last_command_ns >= self.watchdog_ns:
+                self.fault(data, f"communication_constraints_violation: no command for "
+                                 f"{(t_ns - self.last_command_ns) / 1e6:.0f} ms (watchdog {self.watchdog_ns / 1e6:.0f} ms)",
+                           RobotMode.HOLD)
+            cmd = self._last
+        if self.mode != RobotMode.MOVE or cmd is None:
+            return
+        if cmd.kind == CommandKind.EFFORT:
+            tau = self._check_effort(data, cmd)
+        else:
+            tau = self._position_torque(data, cmd)
+        if tau is None:
+            return
+        self._tau_prev[:] = tau
+        np.add(tau, self._tau_load, out=self._ctrl)
+        data.ctrl[self.scene.arm_ctrl] = self._ctrl
+
+    def _start(self, data: mujoco.MjData, cmd: Command) -> None:
+        """The first command after idle: release the brakes; torque and position references start here."""
+        self.mode = RobotMode.MOVE
+        self.release_brakes(data)
+        self._tau_prev[:] = 0.0
+        self._qd_prev = data.qpos[self.scene.arm_qpos_adr].copy()
+
+    def _check_effort(self, data: mujoco.MjData, cmd: Command) -> np.ndarray | None:
+        tau = cmd.values
+        # The common case in two comparisons (a NaN fails them too); the diagnosis only on failure.
+        if (not cmd.error and (np.abs(tau) <= self.limits.tau_max).all()
+                and (np.abs(tau - self._tau_prev) <= self._dtau_step).all()):
+            return tau
+        if cmd.error:
+            self.fault(data, f"invalid_command: {cmd.error}")
+            return None
+        if not np.all(np.isfinite(tau)):
+            self.fault(data, f"invalid_command: non-finite effort {np.round(tau, 3).tolist()}")
+            return None
+        over = np.abs(tau) > self.limits.tau_max
+        if over.any():
+            j = int(np.argmax(over))
+            self.fault(data, f"tau_j_range_violation: joint {j + 1} commanded {tau[j]:.2f} Nm, "
+                             f"limit {self.limits.tau_max[j]:g} Nm (Table 4.1)")
+            return None
+        rate = np.abs(tau - self._tau_prev) / self.dt
+        j = int(np.argmax(rate - self.limits.dtau_max))
+        self.fault(data, f"controller_torque_discontinuity: joint {j + 1} torque rate {rate[j]:.0f} Nm/s, "
+                         f"limit {self.limits.dtau_max[j]:g} Nm/s")
+        return None
+
+    def _position_torque(self, data: mujoco.MjData, cmd: Command) -> np.ndarray | None:
+        """franka's joint position interface: the robot's own joint impedance toward q_d."""
+        if cmd.error:
+            self.fault(data, f"invalid_command: {cmd.error}")
+            return None
+        qd = cmd.values
+        dqd = cmd.velocity if cmd.velocity is not None else np.zeros(7)
+        if not (np.all(np.isfinite(qd)) and np.all(np.isfinite(dqd))):
+            self.fault(data, f"invalid_command: non-finite position {np.round(qd, 4).tolist()}")
+            return None
+        lim = self.limits
+        out = (qd < lim.q_min) | (qd > lim.q_max)
+        if out.any():
+            j = int(np.argmax(out))
+            self.fault(data, f"joint_motion_generator_position_limits_violation: joint {j + 1} at {qd[j]:.4f} rad, "
+                             f"limits [{lim.q_min[j]:g}, {lim.q_max[j]:g}] rad")
+            return None
+        prev = self._qd_prev if self._qd_prev is not None else qd
+        v = np.abs(qd - prev) / self.dt
+        fast = v > lim.dq_max * (1.0 + 1e-6)
+        if fast.any():
+            j = int(np.argmax(fast))
+            self.fault(data, f"joint_motion_generator_velocity_limits_violation: joint {j + 1} at {v[j]:.3f} rad/s, "
+                             f"limit {lim.dq_max[j]:g} rad/s")
+            return None
+        self._qd_prev = qd.copy()
+        s = self.scene
+        q = data.qpos[s.arm_qpos_adr]
+        dq = data.qvel[s.arm_dofs]
+        return np.clip(self.kp * (qd - q) + self.kd * (dqd - dq), -lim.tau_max, lim.tau_max)
+
+    # ------------------------------------------------------------------ load and measurements
+
+    def update_load(self, data: mujoco.MjData, held_body: int) -> None:
+        """g(q) of the held profile while the gripper holds it (before the step, kinematics current).
+
+        Like franka's setLoad: the load's mass and centre of mass relative to the end-effector are
+        taken when the grasp closes and kept until it opens.
+        """
+        s = self.scene
+        prof = s.profiles[ROBOT_PROFILE]
+        if not self.load_compensation or held_body != prof.body:
+            self._load_point_ee = None
+            self._tau_load[:] = 0.0
+            return
+        R = data.site_xmat[s.ee_site].reshape(3, 3)
+        p = data.site_xpos[s.ee_site]
+        if self._load_point_ee is None:
+            self._load_point_ee = R.T @ (data.xipos[prof.body] - p)
+        point = p + R @ self._load_point_ee
+        mujoco.mj_jac(self.model, data, self._jacp, None, point, s.ee_body)
+        # The force that holds the load up, -m g, mapped to the joints.
+        self._tau_load[:] = (-prof.mass * self.model.opt.gravity) @ self._jacp[:, s.arm_dofs]
+
+    def measure_contacts(self, data: mujoco.MjData) -> None:
+        """After a step: the generalized force the environment puts on the arm joints [Nm].
+
+        J_c^T f_c of the contacts plus the forces applied from outside (qfrc_applied: fault
+        injection's push). MuJoCo orders the constraint rows equality, friction, limit, contact;
+        the contact rows are the last ones.
+        """
+        arm = self.scene.arm_dofs
+        nefc = data.nefc
+        c0 = data.ne + data.nf + data.nl
+        if c0 < nefc:
+            nv = self.model.nv
+            J = data.efc_J[c0 * nv: nefc * nv].reshape(nefc - c0, nv)
+            np.dot(data.efc_force[c0:nefc], J[:, arm], out=self._tau_contact)
+            self._tau_contact += data.qfrc_applied[arm]
+        else:
+            self._tau_contact[:] = data.qfrc_applied[arm]
+
+    def update_sample(self, data: mujoco.MjData) -> FrankaSample:
+        """The state of the current sample (after mj_step1: positions and kinematics are current)."""
+        s = self.scene
+        arm = s.arm_dofs
+        out = self.sample
+        out.q[:] = data.qpos[s.arm_qpos_adr]
+        out.dq[:] = data.qvel[arm]
+        out.tau_J[:] = data.qfrc_actuator[arm]
+        if self.mode == RobotMode.MOVE:
+            out.tau_J_d[:] = self._tau_prev
+        else:
+            out.tau_J_d[:] = 0.0
+        out.finger_q[:] = data.qpos[s.finger_qpos_adr]
+        out.finger_dq[:] = data.qvel[s.finger_dof_adr]
+        # franka's sign: the torque the robot exerts on the environment; the modelled load is not external.
+        np.subtract(-self._tau_contact, self._tau_load, out=out.tau_ext)
+        out.O_T_EE[:3, :3] = data.site_xmat[s.ee_site].reshape(3, 3)
+        out.O_T_EE[:3, 3] = data.site_xpos[s.ee_site]
+        if out.tau_ext.any():
+            jac = self._jac
+            mujoco.mj_jacSite(self.model, data, jac[:3], jac[3:], s.ee_site)
+            J = jac[:, arm]
+            out.O_F_ext[:] = np.linalg.solve(J @ J.T + self._wrench_damping, J @ out.tau_ext)
+        else:
+            out.O_F_ext[:] = 0.0
+        return out
+
+    def check_motion(self, data: mujoco.MjData) -> None:
+        """The robot's own reflexes on the measured motion (after a step, in MOVE)."""
+        if self.mode != RobotMode.MOVE:
+            return
+        s = self.scene
+        lim = self.limits
+        q = data.qpos[s.arm_qpos_adr]
+        dq = data.qvel[s.arm_dofs]
+        if (np.abs(dq) <= lim.dq_max).all() and (q >= self._q_low).all() and (q <= self._q_high).all():
+            return
+        if self.check_velocity:
+            fast = np.abs(dq) > lim.dq_max
+            if fast.any():
+                j = int(np.argmax(fast))
+                self.fault(data, f"joint_velocity_violation: joint {j + 1} at {dq[j]:.3f} rad/s, limit {lim.dq_max[j]:g} rad/s")
+                return
+        if self.check_position:
+            out = (q < self._q_low) | (q > self._q_high)
+            if out.any():
+                j = int(np.argmax(out))
+                self.fault(data, f"joint_position_limits_violation: joint {j + 1} at {q[j]:.4f} rad, "
+                                 f"limits [{lim.q_min[j]:g}, {lim.q_max[j]:g}] rad")

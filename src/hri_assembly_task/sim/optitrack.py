@@ -1,0 +1,158 @@
+"""OptiTrack emulation: rigid-body poses as the motion-capture system streams them (thesis 5.1.3).
+
+Each tracked body gives one pose per camera frame (250 Hz in sim time), expressed in the
+motion-capture world frame ``world``, which sits at the calibration transform
+world -> panda_base_OptiTrack -> panda_link0 (``mocap.calibration``). A frame is captured at
+t_c (its stamp) and published ``latency_s`` later. Each frame carries Gaussian noise (position per
+axis, and a small rotation about each axis), a body can be occluded (not published: random
+dropouts, or injected) and its stream corrupted (NaN, a jump, a frozen pose) by fault injection.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass, field
+from typing import Any, Mapping, Sequence
+
+import mujoco
+import numpy as np
+
+from .transforms import Pose, quat_from_rotvec
+
+
+class MocapConfigError(ValueError):
+    """The ``mocap`` configuration section is not valid; the message names the key."""
+
+
+@dataclass
+class MocapFrame:
+    """One published pose: body index, capture time [ns], position [m] and quaternion [w, x, y, z] in world."""
+
+    body: int
+    stamp_ns: int
+    position: np.ndarray
+    quat: np.ndarray
+
+
+@dataclass
+class BodyFaults:
+    """Injected stream faults of one body, set by the fault injector at every step."""
+
+    occluded: bool = False
+    nan: bool = False
+    frozen: bool = False
+    jump: np.ndarray = field(default_factory=lambda: np.zeros(3))   # added to the true position, panda_link0 [m]
+
+
+def calibration_from_config(mocap: Mapping[str, Any]) -> tuple[Pose, Pose]:
+    """(world -> panda_base_OptiTrack, panda_base_OptiTrack -> panda_link0) from ``mocap.calibration``."""
+    cal = mocap.get("calibration")
+    if not isinstance(cal, Mapping):
+        raise MocapConfigError("mocap.calibration: missing")
+    out = []
+    for key in ("world_to_base", "base_to_link0"):
+        d = cal.get(key)
+        try:
+            p = Pose.from_dict(d)
+        except (KeyError, TypeError, ValueError):
+            raise MocapConfigError(f"mocap.calibration.{key}: expected {{position: [x, y, z], quaternion: [w, x, y, z]}}") from None
+        if p.position.shape != (3,) or p.quat.shape != (4,) or not (np.all(np.isfinite(p.position)) and np.all(np.isfinite(p.quat))):
+            raise MocapConfigError(f"mocap.calibration.{key}: expected 3 + 4 finite numbers")
+        out.append(p)
+    return out[0], out[1]
+
+
+class OptiTrackEmulator:
+    """Captures, corrupts and releases motion-capture frames in sim time.
+
+    Args:
+        mocap: the ``mocap`` configuration section.
+        dt: the physics step [s]; the frame period and latency are whole steps.
+        rng: seeded generator of noise and random occlusion.
+    """
+
+    def __init__(self, mocap: Mapping[str, Any], dt: float, rng: np.random.Generator) -> None:
+        bodies = mocap.get("bodies")
+        if not isinstance(bodies, Sequence) or isinstance(bodies, str) or not bodies:
+            raise MocapConfigError("mocap.bodies: expected a list of body names")
+        self.bodies: list[str] = [str(b) for b in bodies]
+        rate = float(mocap.get("rate_hz", 250.0))
+        self.period_steps = int(round(1.0 / (rate * dt)))
+        if self.period_steps < 1 or abs(self.period_steps * dt * rate - 1.0) > 1e-6:
+            raise MocapConfigError(f"mocap.rate_hz: {rate} Hz is not a whole number of {dt * 1e3:g} ms steps")
+        self.latency_steps = int(round(float(mocap.get("latency_s", 0.005)) / dt))
+        self.sigma_p = float(mocap.get("noise_position_m", 5e-5))
+        self.sigma_r = np.deg2rad(float(mocap.get("noise_rotation_deg", 0.03)))
+        self.p_occlude = float(mocap.get("occlusion_probability", 0.0))
+        self.mean_occlusion = max(1.0, float(mocap.get("occlusion_mean_frames", 1.0)))
+        if not (0.0 <= self.p_occlude < 1.0):
+            raise MocapConfigError("mocap.occlusion_probability: expected a probability in [0, 1)")
+        world_base, base_link0 = calibration_from_config(mocap)
+        self.world_to_link0 = world_base.compose(base_link0)
+        self.dt_ns = int(round(dt * 1e9))
+        self.rng = rng
+        n = len(self.bodies)
+        self.faults = [BodyFaults() for _ in range(n)]
+        self.published = np.zeros(n, dtype=np.int64)   # frames published so far, per body
+        self.captured = np.zeros(n, dtype=np.int64)    # frames the cameras saw (published or to be)
+        self._occluded_left = np.zeros(n, dtype=np.int64)
+        self._last: list[MocapFrame | None] = [None] * n
+        self._queue: deque[tuple[int, MocapFrame]] = deque()
+
+    def index(self, body: str) -> int:
+        """The index of a tracked body; MocapConfigError when it is not tracked."""
+        try:
+            return self.bodies.index(body)
+        except ValueError:
+            raise MocapConfigError(f"{body!r} is not a tracked body ({self.bodies})") from None
+
+    def is_capture_step(self, step: int) -> bool:
+        return step % self.period_steps == 0
+
+    def _randomly_occluded(self, i: int) -> bool:
+        if self._occluded_left[i] > 0:
+            self._occluded_left[i] -= 1
+            return True
+        if self.p_occlude > 0.0 and self.rng.random() < self.p_occlude:
+            # Geometric length with the configured mean; this frame is the first hidden one.
+            self._occluded_left[i] = self.rng.geometric(1.0 / self.mean_occlusion) - 1
+            return True
+        return False
+
+    def capture(self, step: int, t_ns: int, positions: np.ndarray, quats: np.ndarray) -> None:
+        """One camera frame at t_ns of the true poses in panda_link0, one row per body in ``bodies`` order."""
+        due = step + self.latency_steps
+        # One draw per frame and body, whether or not it is seen, so occlusion does not shift the noise.
+        noise = self.rng.normal(0.0, 1.0, size=(len(self.bodies), 6))
+        cal = self.world_to_link0
+        for i in range(len(self.bodies)):
+            hidden = self._randomly_occluded(i)
+            f = self.faults[i]
+            if hidden or f.occluded:
+                continue
+            last = self._last[i]
+            if f.frozen and last is not None:
+                frame = MocapFrame(i, t_ns, last.position.copy(), last.quat.copy())
+            else:
+                pos = np.empty(3)
+                quat = np.empty(4)
+                mujoco.mju_rotVecQuat(pos, positions[i] + f.jump, cal.quat)
+                pos += cal.position + self.sigma_p * noise[i, :3]
+                mujoco.mju_mulQuat(quat, cal.quat, quats[i])
+                mujoco.mju_mulQuat(quat, quat, quat_from_rotvec(self.sigma_r * noise[i, 3:]))
+                frame = MocapFrame(i, t_ns, pos, quat)
+                self._last[i] = frame
+            if f.nan:
+                frame = MocapFrame(i, t_ns, np.full(3, np.nan), np.full(4, np.nan))
+            self.captured[i] += 1
+            self._queue.append((due, frame))
+
+    def due(self, step: int) -> list[MocapFrame]:
+        """The frames to publish at this step (captured latency_steps ago), counted as published."""
+        out: list[MocapFrame] = []
+        q = self._queue
+        while q and q[0][0] <= step:
+            frame = q.popleft()[1]
+            self.published[frame.body] += 1
+            out.append(frame)
+        return out

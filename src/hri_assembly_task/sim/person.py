@@ -1,0 +1,141 @@
+"""The simulated person: where the hand holding the human-held profile is, at every step.
+
+The hand is a MuJoCo mocap body welded softly to the profile (scene.py), so the profile follows
+the hand compliantly and yields to contact. This class moves the hand:
+
+- it presents the profile at the scenario's pose, or holds it at ``human_rest`` first and presents
+  it once the controller's state is one of ``present_on_states``;
+- it carries the profile to a new pose (``carry_to``: the /franka_sim/human/target topic, faults)
+  along a minimum-jerk path at a human speed;
+- it adds physiological tremor (8-12 Hz, ~0.1 mm RMS per axis) and a slow drift (< 2 Hz, a few
+  mm), both sums of sinusoids with seeded random phases and frequencies, so a run repeats exactly.
+  The drift is bounded by construction: |d| <= A and |dd/dt| <= 2 pi f_max A.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
+
+import mujoco
+import numpy as np
+
+from ..task import Scenario
+from .transforms import Pose, quat_angle, quat_from_rotvec, quat_mul, quat_slerp
+
+
+@dataclass
+class _Segment:
+    start: Pose
+    goal: Pose
+    t0_ns: int
+    duration_ns: int
+
+
+class _Sines:
+    """x_j(t) = sum_i a_ji sin(omega_ji t + phi_ji) for a set of channels j, each from its band.
+
+    Channels: tremor x, y, z [m]; drift x, y, z [m]; rotational drift about x, y, z [rad].
+    """
+
+    def __init__(self, rng: np.random.Generator, channels: Sequence[tuple[Sequence[float], int, float]]) -> None:
+        n = max(c[1] for c in channels)
+        self.omega = np.zeros((len(channels), n))
+        self.phi = np.zeros((len(channels), n))
+        self.a = np.zeros((len(channels), n))
+        for j, (band, k, amplitude) in enumerate(channels):
+            self.omega[j, :k] = rng.uniform(band[0], band[1], size=k) * 2.0 * np.pi
+            self.phi[j, :k] = rng.uniform(0.0, 2.0 * np.pi, size=k)
+            self.a[j, :k] = amplitude
+
+    def __call__(self, t: float) -> np.ndarray:
+        return (self.a * np.sin(self.omega * t + self.phi)).sum(axis=1)
+
+
+class SimulatedPerson:
+    """The person's hand pose over time, in panda_link0.
+
+    Args:
+        person: the ``franka_sim.person`` configuration section.
+        scenario: the presentation pose (``human_profile``) and optional ``human_rest``.
+        grip: the hand's pose in the profile's frame (where the hand grips it).
+        rng: the seeded random generator for tremor and drift.
+    """
+
+    def __init__(self, person: Mapping[str, Any], scenario: Scenario, grip: Pose, rng: np.random.Generator) -> None:
+        self.grip = grip
+        self._q = np.empty(4)
+        self.present_pose = Pose.from_se3(scenario.human_profile)
+        self.rest_pose = Pose.from_se3(scenario.human_rest) if scenario.human_rest is not None else None
+        self.present_on = {str(s) for s in person.get("present_on_states", [])}
+        self.presented = self.rest_pose is None
+        start = self.rest_pose if self.rest_pose is not None else self.present_pose
+        self._seg = _Segment(start.copy(), start.copy(), 0, 0)
+        self.v_mean = float(person.get("mean_speed_m_s", 0.2))
+        self.w_mean = float(person.get("mean_angular_speed_rad_s", 0.8))
+        self.t_min = float(person.get("min_move_time_s", 0.5))
+        nt = int(person.get("tremor_components", 4))
+        # Equal amplitudes a with n sinusoids of distinct frequencies give an RMS of a sqrt(n / 2).
+        tremor_a = float(person.get("tremor_rms_m", 1e-4)) / np.sqrt(nt / 2.0)
+        tremor_band = person.get("tremor_band_hz", [8.0, 12.0])
+        nd = int(person.get("drift_components", 3))
+        # n sinusoids of amplitude A / n never exceed A together.
+        drift_a = float(person.get("drift_amplitude_m", 0.002)) / nd
+        drift_r = np.deg2rad(float(person.get("drift_amplitude_deg", 0.5))) / nd
+        band = person.get("drift_band_hz", [0.02, 0.15])
+        self._sines = _Sines(rng, [(tremor_band, nt, tremor_a)] * 3 + [(band, nd, drift_a)] * 3 + [(band, nd, drift_r)] * 3)
+        self.drift_max_speed = 2.0 * np.pi * float(band[1]) * float(person.get("drift_amplitude_m", 0.002))
+
+    # ------------------------------------------------------------------ commands
+
+    def carry_to(self, goal: Pose, t_ns: int) -> float:
+        """Start carrying the profile to ``goal`` (its frame in panda_link0) from where it is now.
+
+        Minimum-jerk in position, slerp in orientation, with a duration from the mean speeds;
+        returns that duration [s].
+        """
+        now = self.nominal(t_ns)
+        dist = float(np.linalg.norm(goal.position - now.position))
+        angle = quat_angle(goal.quat, now.quat)
+        T = max(self.t_min, dist / self.v_mean, angle / self.w_mean)
+        self._seg = _Segment(now, goal.copy(), t_ns, int(round(T * 1e9)))
+        return T
+
+    def on_task_state(self, state: str, t_ns: int) -> bool:
+        """The controller's TaskInfo.state: present the profile when it is one of ``present_on``."""
+        if not self.presented and state in self.present_on:
+            self.presented = True
+            self.carry_to(self.present_pose, t_ns)
+            return True
+        return False
+
+    # ------------------------------------------------------------------ poses
+
+    def nominal(self, t_ns: int) -> Pose:
+        """The profile's intended pose at t_ns, without tremor and drift."""
+        seg = self._seg
+        if seg.duration_ns <= 0 or t_ns >= seg.t0_ns + seg.duration_ns:
+            return seg.goal.copy()
+        tau = max(0.0, (t_ns - seg.t0_ns) / seg.duration_ns)
+        s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
+        return Pose(seg.start.position + s * (seg.goal.position - seg.start.position),
+                    quat_slerp(seg.start.quat, seg.goal.quat, s))
+
+    def profile_pose(self, t_ns: int) -> Pose:
+        """Where the hand means the profile to be at t_ns: path + drift + tremor (panda_link0)."""
+        x = self._sines(t_ns * 1e-9)
+        p = self.nominal(t_ns)
+        p.position += x[0:3] + x[3:6]
+        p.quat = quat_mul(quat_from_rotvec(x[6:9]), p.quat)
+        return p
+
+    def hand_pose(self, t_ns: int, position: np.ndarray, quat: np.ndarray) -> None:
+        """The hand (mocap body) pose at t_ns, written into ``position`` and ``quat`` (the per-step path)."""
+        x = self._sines(t_ns * 1e-9)
+        seg = self._seg
+        p = seg.goal if t_ns >= seg.t0_ns + seg.duration_ns else self.nominal(t_ns)
+        q = self._q
+        mujoco.mju_mulQuat(q, quat_from_rotvec(x[6:9]), p.quat)      # the profile's orientation
+        mujoco.mju_rotVecQuat(position, self.grip.position, q)          # hand = profile * grip
+        position += p.position + x[0:3] + x[3:6]
+        mujoco.mju_mulQuat(quat, q, self.grip.quat)

@@ -1,0 +1,231 @@
+"""The Robotiq 2F-85 driver interface and its emulation in franka_sim (thesis 5.1.2, Table 4.3).
+
+``GripperDriver`` is what gripper_node talks to: ``go_to(width_mm, speed_mm_s, force_n)`` and
+``status()``, the thesis' driver calls. A real driver (Modbus RTU over the serial port) implements
+the same class; ``SimRobotiq2F85`` implements it on the MuJoCo scene.
+
+The emulated firmware behaves like the 2F-85's: on go_to the fingers move toward the requested
+opening at the requested speed, with the force limited to the requested force. When both pads
+touch the same object and the fingers stop before the motion is over, the gripper reports
+"object detected" (Robotiq's gOBJ) and keeps squeezing at the force setting; if the object leaves
+the pads, the fingers go on to the requested opening.
+"""
+
+from __future__ import annotations
+
+import threading
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+import mujoco
+import numpy as np
+
+from .scene import Scene
+
+
+class GripperError(Exception):
+    """A gripper failure or a refused command."""
+
+
+class GripperCommandError(GripperError, ValueError):
+    """A go_to outside the 2F-85's ranges (or not a number); the message names the argument."""
+
+
+@dataclass
+class GripperState:
+    """What the driver reports: opening, the active go_to, and flags (GripperStatus.msg)."""
+
+    width_mm: float = 0.0
+    goal_width_mm: float = 0.0
+    speed_mm_s: float = 0.0
+    force_n: float = 0.0
+    activated: bool = False
+    moving: bool = False
+    object_detected: bool = False
+    fault: str = ""
+
+
+@dataclass(frozen=True)
+class GripperLimits:
+    """The 2F-85's command ranges (thesis Table 4.3): [mm], [mm/s], [N]."""
+
+    width_mm: tuple[float, float] = (0.0, 85.0)
+    speed_mm_s: tuple[float, float] = (20.0, 150.0)
+    force_n: tuple[float, float] = (20.0, 235.0)
+
+    @classmethod
+    def from_config(cls, grip: Mapping[str, Any]) -> "GripperLimits":
+        def pair(key: str, default: tuple[float, float]) -> tuple[float, float]:
+            v = grip.get(key, default)
+            return float(v[0]), float(v[1])
+
+        return cls(pair("width_range_mm", cls.width_mm), pair("speed_range_mm_s", cls.speed_mm_s),
+                   pair("force_range_n", cls.force_n))
+
+
+class GripperDriver(ABC):
+    """The interface of a Robotiq 2F-85 driver, real or emulated (thesis 5.1.2)."""
+
+    def __init__(self, limits: GripperLimits) -> None:
+        self.limits = limits
+
+    def check_go_to(self, width_mm: float, speed_mm_s: float, force_n: float) -> tuple[float, float, float]:
+        """The arguments as floats, or GripperCommandError naming the first one out of range."""
+        values = []
+        for name, value, (lo, hi), unit in (
+            ("width_mm", width_mm, self.limits.width_mm, "mm"),
+            ("speed_mm_s", speed_mm_s, self.limits.speed_mm_s, "mm/s"),
+            ("force_n", force_n, self.limits.force_n, "N"),
+        ):
+            try:
+                v = float(value)
+            except (TypeError, ValueError):
+                raise GripperCommandError(f"{name}: {value!r} is not a number") from None
+            if not np.isfinite(v) or not lo <= v <= hi:
+                raise GripperCommandError(f"{name}: {value!r} is outside the 2F-85's {lo:g}-{hi:g} {unit}")
+            values.append(v)
+        return values[0], values[1], values[2]
+
+    @abstractmethod
+    def activate(self) -> None:
+        """Activate the gripper (Robotiq rACT); idempotent."""
+
+    @abstractmethod
+    def go_to(self, width_mm: float, speed_mm_s: float = 100.0, force_n: float = 100.0) -> None:
+        """Start moving to an opening [mm] at a speed [mm/s] with a force limit [N].
+
+        Returns once the command is accepted; raises GripperCommandError when out of range and
+        GripperError when the gripper cannot take it (not activated, faulted).
+        """
+
+    @abstractmethod
+    def status(self) -> GripperState:
+        """The latest status."""
+
+
+class SimRobotiq2F85(GripperDriver):
+    """The 2F-85 emulated on the MuJoCo scene: a force-limited position servo on the opening.
+
+    ``go_to`` and ``status`` may be called from any thread; ``update`` is called by the
+    simulation once per physics step, before the step, with the contacts of the last step.
+    """
+
+    def __init__(self, scene: Scene, grip: Mapping[str, Any], dt: float) -> None:
+        super().__init__(GripperLimits.from_config(grip))
+        self.scene = scene
+        self.dt = dt
+        self.kp = float(grip.get("servo_kp", 4000.0))
+        self.stall_speed = float(grip.get("stall_speed_mm_s", 2.0)) / 1000.0
+        self.stall_steps = max(1, int(round(float(grip.get("stall_time_s", 0.02)) / dt)))
+        self.goal_tol = float(grip.get("goal_tolerance_mm", 0.5)) / 1000.0
+        start = float(grip.get("start_width_mm", 85.0))
+        self._lock = threading.Lock()
+        self._pending: tuple[float, float, float] | None = None
+        self._state = GripperState(width_mm=start, goal_width_mm=start, speed_mm_s=100.0, force_n=100.0, activated=True)
+        self._ref = start / 1000.0         # the servo's moving reference [m]
+        self._goal = start / 1000.0        # [m]
+        self._speed = 0.1                  # [m/s]
+        self._force = 100.0                # [N]
+        self._stalled = 0
+        self._fault = ""
+        self.held_body = -1                # the body both pads touch, -1 when none
+        self.holding = False               # object detected and squeezed (read by the simulation thread)
+
+    # ------------------------------------------------------------------ driver interface
+
+    def activate(self) -> None:
+        with self._lock:
+            self._state.activated = True
+
+    def go_to(self, width_mm: float, speed_mm_s: float = 100.0, force_n: float = 100.0) -> None:
+        w, v, f = self.check_go_to(width_mm, speed_mm_s, force_n)
+        with self._lock:
+            if not self._state.activated:
+                raise GripperError("the gripper is not activated")
+            if self._fault:
+                raise GripperError(f"the gripper is faulted: {self._fault}")
+            self._pending = (w, v, f)
+
+    def status(self) -> GripperState:
+        with self._lock:
+            s = self._state
+            return GripperState(s.width_mm, s.goal_width_mm, s.speed_mm_s, s.force_n, s.activated, s.moving,
+                                s.object_detected, s.fault)
+
+    # ------------------------------------------------------------------ faults (fault injection)
+
+    def set_fault(self, reason: str) -> None:
+        """Emulate a gripper failure (Robotiq gFLT): the fingers stop where they are, go_to is refused."""
+        with self._lock:
+            self._fault = reason
+            self._pending = None
+
+    def clear_fault(self) -> None:
+        with self._lock:
+            self._fault = ""
+
+    # ------------------------------------------------------------------ emulation
+
+    def width(self, data: mujoco.MjData) -> float:
+        """The opening between the pads [m]."""
+        return float(data.ten_length[self.scene.gripper_tendon])
+
+    def update(self, data: mujoco.MjData, left: int, right: int) -> None:
+        """One step of the firmware: take a new go_to, move the reference, detect a stall on an object.
+
+        ``left`` and ``right`` are the bodies the pads touch now (-1: none).
+        """
+        m = self.scene.model
+        act = self.scene.gripper_actuator
+        w = self.width(data)
+        dw = float(data.ten_velocity[self.scene.gripper_tendon])
+        with self._lock:
+            pending, self._pending = self._pending, None
+            fault = self._fault
+        if pending is not None:
+            goal_mm, speed, force = pending
+            self._goal, self._speed, self._force = goal_mm / 1000.0, speed / 1000.0, force
+            self._ref = w
+            self._stalled = 0
+            self.holding = False
+            m.actuator_forcerange[act] = (-force, force)
+            moving = True
+        else:
+            moving = self._state.moving
+        on_object = left >= 0 and left == right
+        self.held_body = left if on_object else -1
+        if fault:
+            self._ref = w
+            moving = False
+            self.holding = False
+        elif self.holding:
+            if not on_object:
+                # The object left the pads: carry on to the requested opening.
+                self.holding = False
+                self._ref = w
+                moving = True
+        elif moving:
+            step = self._speed * self.dt
+            self._ref += float(np.clip(self._goal - self._ref, -step, step))
+            self._stalled = self._stalled + 1 if abs(dw) < self.stall_speed else 0
+            if on_object and self._stalled >= self.stall_steps:
+                self.holding = True
+                moving = False
+            elif abs(w - self._goal) < self.goal_tol and self._stalled >= self.stall_steps:
+                moving = False
+        if self.holding:
+            # Squeeze at the force setting: a reference well inside the object saturates the servo.
+            closing = 1.0 if self._goal < w else -1.0
+            data.ctrl[act] = w - closing * 2.0 * self._force / self.kp
+        else:
+            data.ctrl[act] = self._ref
+        with self._lock:
+            s = self._state
+            s.width_mm = w * 1000.0
+            s.goal_width_mm = self._goal * 1000.0
+            s.speed_mm_s = self._speed * 1000.0
+            s.force_n = self._force
+            s.moving = moving
+            s.object_detected = self.holding
+            s.fault = fault
