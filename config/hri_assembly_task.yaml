@@ -121,12 +121,19 @@ franka_sim:
   person:
     # Where the hand grips the human-held profile, in the profile's frame [m] (toward the marker end).
     grip_offset: [-0.10, 0.0, 0.0]
-    # The hand's compliance: a MuJoCo weld between the hand (a mocap body) and the profile.
-    weld_solref: [0.02, 1.0]     # [s, -]
+    # The hand's compliance: a MuJoCo weld between the hand (a mocap body) and the profile,
+    # measured at about 2900 N/m at the profile (a 20 N push moves it 7 mm): an arm holding a part
+    # still, yielding to the robot's profile (test_sim_person.py).
+    weld_solref: [0.012, 1.0]    # [s, -]
     weld_solimp: [0.3, 0.5, 0.001, 0.5, 2.0]
-    # Physiological tremor (reference.md: 6-12 Hz, 50-200 um RMS): a sum of sinusoids per axis.
+    # MuJoCo's weld torquescale [m]: with 1 the grip hardly resists turning (0.13 Nm/rad); 8 gives
+    # about 12 Nm/rad, a wrist holding a part (measured, test_sim_person.py).
+    weld_torquescale: 8.0
+    # Physiological tremor (reference.md: 6-12 Hz, 50-200 um RMS): a sum of sinusoids per axis of
+    # the hand's motion. Behind the hand's compliance the profile moves about 0.6 times as much:
+    # 0.1 mm RMS per axis (measured, test_sim_person.py).
     tremor_band_hz: [8.0, 12.0]
-    tremor_rms_m: 1.0e-4         # per axis [m]
+    tremor_rms_m: 1.6e-4         # per axis, of the hand [m]
     tremor_components: 4         # [-]
     # Slow drift below 2 Hz, bounded by construction: |d| <= amplitude and |dd/dt| <=
     # 2 pi f_max amplitude (here 1.9 mm/s), slow enough for a tracking robot's joints to stay

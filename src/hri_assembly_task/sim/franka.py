@@ -225,7 +225,9 @@ class FrankaEmulator:
             self.fault(data, f"invalid_command: {cmd.error}")
             return None
         qd = cmd.values
-        dqd = cmd.velocity if cmd.velocity is not None else np.zeros(7)
+        prev = self._qd_prev if self._qd_prev is not None else qd
+        # Without a velocity in the command, the motion generator's own: the difference of samples.
+        dqd = cmd.velocity if cmd.velocity is not None else (qd - prev) / self.dt
         if not (np.all(np.isfinite(qd)) and np.all(np.isfinite(dqd))):
             self.fault(data, f"invalid_command: non-finite position {np.round(qd, 4).tolist()}")
             return None
@@ -236,7 +238,6 @@ class FrankaEmulator:
             self.fault(data, f"joint_motion_generator_position_limits_violation: joint {j + 1} at {qd[j]:.4f} rad, "
                              f"limits [{lim.q_min[j]:g}, {lim.q_max[j]:g}] rad")
             return None
-        prev = self._qd_prev if self._qd_prev is not None else qd
         v = np.abs(qd - prev) / self.dt
         fast = v > lim.dq_max * (1.0 + 1e-6)
         if fast.any():

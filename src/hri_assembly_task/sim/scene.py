@@ -293,7 +293,7 @@ class Scene:
         data = np.zeros(mujoco.mjNEQDATA)
         data[3:6] = rel.position
         data[6:10] = rel.quat
-        data[10] = 1.0
+        data[10] = float(person.get("weld_torquescale", 1.0))
         weld.data = data
         weld.solref = _vec(person, "weld_solref", 2, "franka_sim.person")
         weld.solimp = _vec(person, "weld_solimp", 5, "franka_sim.person")
