@@ -17,6 +17,8 @@ for f in "${files[@]}"; do
   rc=${PIPESTATUS[0]}
   n=$(sed -n 's/^ \* TESTS: \([0-9]*\)$/\1/p' "$log" | tail -1)
   echo "--- $name: exit $rc, ${n:-0} tests, $(( $(date +%s) - start )) s"
+  # rostest can exit 0 on a failed test case: read its summary too.
+  if grep -q "^ \* RESULT: FAIL" "$log"; then rc=1; fi
   if [ "$rc" -ne 0 ] || [ -z "$n" ] || [ "$n" -eq 0 ]; then
     failed+=("$name"); echo "----- full output of $name:"; tail -150 "$log"
   else

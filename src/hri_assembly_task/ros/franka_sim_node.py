@@ -61,6 +61,9 @@ class CommandInbox:
 
     def put(self, cmd: Command) -> None:
         with self._cv:
+            if self._latest is not None and cmd.stamp_ns < self._latest.stamp_ns:
+                self.stale += 1      # a repeated answer overtaken by a newer one: keep the newer
+                return
             self._latest = cmd
             self.received += 1
             self._cv.notify()
@@ -119,7 +122,7 @@ class FrankaSimNode:
             rospy.logfatal(f"franka_sim: cannot build the scene: {e}")
             raise SystemExit(1) from e
         wd = sim_cfg.get("watchdog", {})
-        self.lockstep_timeout = float(wd.get("lockstep_wall_timeout_s", 1.0))
+        self.lockstep_timeout = float(wd.get("lockstep_wall_timeout_s", 2.0))
         self.republish_s = float(sim_cfg.get("lockstep_republish_s", 0.1))
         self.max_lag_s = float(sim_cfg.get("max_lag_s", 0.05))
         self.report_period = float(sim_cfg.get("report_period_s", 10.0))

@@ -3,8 +3,8 @@
 For tests and benchmarks (not the task controller): on each FrankaState it publishes, stamped
 with the sample's stamp, a gravity-free effort tau = K (q_hold - q) - D dq (K = D = 0: zero
 torque), limited to 1 Nm per 1 ms sample and to tau_max as franka_ros' controllers do. q_hold is
-the first sample's posture, or ``~q_hold``. Each stamp is answered once (franka_sim sends a
-sample again while it waits).
+the first sample's posture, or ``~q_hold``. A sample received again (franka_sim repeats it while
+it waits) gets the same answer again; the law is stepped once per stamp.
 
 Parameters: ``~stiffness`` and ``~damping`` (7 values or one) [Nm/rad], [Nms/rad];
 ``~q_hold`` [rad]; ``~stop_after_s``: stop answering at this sim time (a dead controller, for the
@@ -60,7 +60,11 @@ class LockstepCommander:
 
     def _on_state(self, msg: FrankaState) -> None:
         t = stamp_ns(msg.header.stamp)
-        if t == self.last_stamp or (self.stop_ns and t >= self.stop_ns):
+        if rospy.is_shutdown() or (self.stop_ns and t >= self.stop_ns):
+            return
+        if t == self.last_stamp:
+            # franka_sim sent the sample again: the first answer may have been lost, send it again.
+            self.pub.publish(self.cmd)
             return
         self.last_stamp = t
         q = np.asarray(msg.q)
