@@ -13,8 +13,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_kinematics  # noqa: E402
+import bench_sim  # noqa: E402
 
-BENCHES = [bench_kinematics]
+BENCHES = [bench_kinematics, bench_sim]
 
 
 def machine() -> str:

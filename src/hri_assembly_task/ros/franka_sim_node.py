@@ -33,7 +33,7 @@ import rospy
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64, String
+from std_msgs.msg import Float64, Float64MultiArray, MultiArrayDimension, String
 from std_srvs.srv import Trigger, TriggerResponse
 
 from hri_assembly_task.msg import FaultInjection, FrankaState, GripperStatus, SimGroundTruth, TaskInfo
@@ -47,6 +47,10 @@ from ..sim.simulation import Simulation
 from ..task import TaskSpecError, find_scenario
 from .clock import drop_clock_subscription
 from .conversions import msg_to_pose, pose_to_msg, set_stamp, stamp_ns
+
+
+# /franka_sim/stats, once a second (wall): what each value is, in order.
+STATS_LABEL = "real_time_factor,step_us_p50,step_us_p99,late_commands,stale_commands"
 
 
 class CommandInbox:
@@ -182,6 +186,9 @@ class FrankaSimNode:
         self.pub_gripper = pub("/franka_sim/gripper/status", GripperStatus, queue_size=None, tcp_nodelay=True)
         self.pub_gt = pub("/franka_sim/ground_truth", SimGroundTruth, queue_size=None, tcp_nodelay=True)
         self.pub_rtf = pub("/franka_sim/real_time_factor", Float64, queue_size=1, latch=True)
+        self.pub_stats = pub("/franka_sim/stats", Float64MultiArray, queue_size=1, latch=True)
+        self.stats = Float64MultiArray()
+        self.stats.layout.dim = [MultiArrayDimension(label=STATS_LABEL, size=len(STATS_LABEL.split(",")), stride=1)]
         self.pub_mocap = [pub(f"/mocap_node/{b}/pose", PoseStamped, queue_size=None, tcp_nodelay=True)
                           for b in self.sim.mocap.bodies]
         rospy.Subscriber("/franka_control/effort_command", JointState, self._on_effort, queue_size=1, tcp_nodelay=True)
@@ -466,8 +473,11 @@ class FrankaSimNode:
                 rtf = (sim.time_ns - rtf_sim) * 1e-9 / (now - rtf_wall)
                 self.pub_rtf.publish(Float64(data=rtf))
                 rtf_wall, rtf_sim = now, sim.time_ns
+                c = costs[: min(n_cost, costs.size)] * 1e6
+                self.stats.data = [rtf, float(np.median(c)), float(np.percentile(c, 99)), float(self.late_commands),
+                                   float(self.inbox.stale)]
+                self.pub_stats.publish(self.stats)
                 if now >= next_report:
-                    c = costs[: min(n_cost, costs.size)] * 1e6
                     rospy.loginfo(
                         f"franka_sim: t = {sim.time_ns / 1e9:.1f} s, real-time factor {rtf:.2f}, node step "
                         f"{np.median(c):.0f} us (p99 {np.percentile(c, 99):.0f} us), late commands {self.late_commands}, "
