@@ -2,6 +2,7 @@
 """franka_sim in real time over ROS: rates in sim time, the calibration tf chain, occlusion through the
 fault-injection topic, the watchdog, the gripper service."""
 
+import copy
 import threading
 import time
 import unittest
@@ -148,6 +149,24 @@ class TestFrankaSimRealTime(unittest.TestCase):
         self.assertLessEqual((held[0][0] - 3.0e9) / 1e6, 22.0)
         q = np.array([s[3] for s in held])
         self.assertLess(np.max(np.ptp(q, axis=0)), 1e-4)
+
+    def test_7_person_carries_to_a_target(self):
+        """/franka_sim/human/target 0.1 m higher: the profile is carried there (ground truth within 3 mm after 1.5 s)."""
+        with self.rec.lock:
+            now = copy.deepcopy(self.rec.gt[max(self.rec.gt)].human_profile)
+        target = PoseStamped()
+        target.header.frame_id = "panda_link0"
+        target.pose = copy.deepcopy(now)
+        target.pose.position.z += 0.1
+        pub = rospy.Publisher("/franka_sim/human/target", PoseStamped, queue_size=1, latch=True)
+        rospy.sleep(0.3)
+        start = rospy.get_rostime().to_sec()
+        pub.publish(target)
+        self.rec.wait_sim_time(start + 1.5)
+        with self.rec.lock:
+            p = self.rec.gt[max(self.rec.gt)].human_profile.position
+        goal = target.pose.position
+        self.assertLess(np.linalg.norm([p.x - goal.x, p.y - goal.y, p.z - goal.z]), 0.003)
 
     def test_6_gripper_service(self):
         """go_to out of range is refused with the reason; go_to(40 mm) is reported at >= 100 Hz until it arrives."""

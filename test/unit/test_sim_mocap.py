@@ -4,9 +4,11 @@ injected stream faults."""
 import numpy as np
 import pytest
 
+from hri_assembly_task.sim.faults import FaultSpecError
 from hri_assembly_task.sim.optitrack import calibration_from_config
 from hri_assembly_task.sim.simulation import Simulation
 from hri_assembly_task.sim.transforms import Pose, quat_angle
+from hri_assembly_task.task import find_scenario
 
 
 def collect(sim, seconds):
@@ -111,3 +113,37 @@ class TestInjectedFaults:
         assert len(frozen) >= 10 and all(np.array_equal(frozen[0], p) for p in frozen)
         after = [f for _, f in frames if f.stamp_ns / 1e9 >= 0.16]
         assert all(np.isfinite(f.position).all() for f in after)
+
+
+class TestScenarioFaults:
+    def _scenario(self, faults):
+        sc = find_scenario("config/scenarios.yaml", "default")
+        return type(sc)(**{**sc.__dict__, "faults": tuple(faults)})
+
+    def test_dropout_on_the_controllers_state(self, config):
+        """A scenario's mocap_loss with at_state ALIGNMENT, after_s 0.1, duration_s 0.1: the body disappears 0.1 s
+        after the controller enters ALIGNMENT, for 0.1 s, and not before."""
+        sc = self._scenario([{"kind": "mocap_loss", "body": "human_profile", "at_state": "ALIGNMENT",
+                              "after_s": 0.1, "duration_s": 0.1}])
+        sim = Simulation(config, sc, seed=1)
+        frames, _ = collect(sim, 0.3)
+        sim.on_task_state("ALIGNMENT")
+        entered = sim.time_ns / 1e9
+        more, _ = collect(sim, 0.5)
+        i = sim.mocap.index("human_profile")
+        st = np.array([f.stamp_ns for _, f in frames + more if f.body == i]) / 1e9
+        hidden = (st >= entered + 0.1) & (st < entered + 0.2)
+        assert not hidden.any()
+        assert np.sum(st < entered + 0.1) > 0.35 * 250 * 0.9 and np.sum(st >= entered + 0.2) > 0.25 * 250 * 0.9
+
+    @pytest.mark.parametrize("entry,field", [
+        ({"kind": "mocap_teleport", "body": "human_profile"}, "kind"),
+        ({"kind": "mocap_loss", "body": "elbow"}, "body"),
+        ({"kind": "mocap_jump", "body": "human_profile", "value": [0.1, 0.2]}, "value"),
+        ({"kind": "push_arm", "value": [0.0, 0.0, float("nan")]}, "value"),
+        ({"kind": "mocap_loss", "body": "human_profile", "duration_s": -1}, "duration_s"),
+    ])
+    def test_bad_fault_entry_named(self, config, entry, field):
+        """A bad faults entry is refused at start with a message naming the entry and the field."""
+        with pytest.raises(FaultSpecError, match=rf"default\.faults\[0\]\.{field}:"):
+            Simulation(config, self._scenario([entry]))

@@ -21,6 +21,7 @@ arm.
 
 from __future__ import annotations
 
+import os
 import threading
 import time
 import warnings
@@ -200,6 +201,10 @@ class FrankaSimNode:
         rospy.Service("/franka_sim/gripper/go_to", GripperGoTo, self._on_go_to)
 
     def _open_viewer(self) -> Any:
+        if not os.environ.get("DISPLAY"):
+            # MuJoCo's viewer ends the process when GLFW has no display: check first.
+            rospy.logwarn("franka_sim: viewer:=true but no DISPLAY; running headless")
+            return None
         try:
             import mujoco.viewer
 
