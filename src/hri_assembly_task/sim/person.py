@@ -51,6 +51,11 @@ class _Sines:
     def __call__(self, t: float) -> np.ndarray:
         return (self.a * np.sin(self.omega * t + self.phi)).sum(axis=1)
 
+    def block(self, t0_ns: int, dt_ns: int, n: int) -> np.ndarray:
+        """The channels at t0 + i dt for i < n, one row each: the per-step path, computed n steps at a time."""
+        t = (t0_ns + dt_ns * np.arange(n)) * 1e-9
+        return (self.a * np.sin(self.omega * t[:, None, None] + self.phi)).sum(axis=2)
+
 
 class SimulatedPerson:
     """The person's hand pose over time, in panda_link0.
@@ -62,8 +67,14 @@ class SimulatedPerson:
         rng: the seeded random generator for tremor and drift.
     """
 
-    def __init__(self, person: Mapping[str, Any], scenario: Scenario, grip: Pose, rng: np.random.Generator) -> None:
+    _BLOCK = 256   # steps of tremor and drift computed at once
+
+    def __init__(self, person: Mapping[str, Any], scenario: Scenario, grip: Pose, rng: np.random.Generator,
+                 dt_ns: int = 1_000_000) -> None:
         self.grip = grip
+        self.dt_ns = dt_ns
+        self._block_t0 = -1
+        self._block = np.zeros((0, 9))
         self._q = np.empty(4)
         self.present_pose = Pose.from_se3(scenario.human_profile)
         self.rest_pose = Pose.from_se3(scenario.human_rest) if scenario.human_rest is not None else None
@@ -131,7 +142,11 @@ class SimulatedPerson:
 
     def hand_pose(self, t_ns: int, position: np.ndarray, quat: np.ndarray) -> None:
         """The hand (mocap body) pose at t_ns, written into ``position`` and ``quat`` (the per-step path)."""
-        x = self._sines(t_ns * 1e-9)
+        i = (t_ns - self._block_t0) // self.dt_ns
+        if self._block_t0 < 0 or not 0 <= i < len(self._block) or (t_ns - self._block_t0) % self.dt_ns:
+            self._block_t0, i = t_ns, 0
+            self._block = self._sines.block(t_ns, self.dt_ns, self._BLOCK)
+        x = self._block[i]
         seg = self._seg
         p = seg.goal if t_ns >= seg.t0_ns + seg.duration_ns else self.nominal(t_ns)
         q = self._q

@@ -102,7 +102,7 @@ class Simulation:
         self.gripper = SimRobotiq2F85(self.scene, sim.get("gripper", {}), self.dt)
         self.mocap = OptiTrackEmulator(cfg["mocap"], self.dt, np.random.default_rng(streams[0]))
         self.person = SimulatedPerson(sim.get("person", {}), self.scenario, self.scene.hand_grip,
-                                      np.random.default_rng(streams[1]))
+                                      np.random.default_rng(streams[1]), self.dt_ns)
         self._mocap_bodies = np.array([self._tracked_body(b) for b in self.mocap.bodies])
         faults = [fault_from_dict(d, f"{self.scenario.name}.faults[{i}]", self.mocap.bodies)
                   for i, d in enumerate(self.scenario.faults)]
