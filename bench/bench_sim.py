@@ -89,8 +89,9 @@ class _Ros:
         """(real-time factor, node step p50 [us]) averaged over ``samples`` one-second reports."""
         procs = []
         if partner:
-            procs.append(subprocess.Popen([sys.executable, str(ROOT / "scripts" / "lockstep_commander"), "__name:=commander"],
-                                          env=self.env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+            procs.append(subprocess.Popen([sys.executable, str(ROOT / "scripts" / "lockstep_commander"),
+                                           "__name:=commander"], env=self.env, stdout=subprocess.DEVNULL,
+                                          stderr=subprocess.DEVNULL))
         procs.append(subprocess.Popen([sys.executable, str(ROOT / "scripts" / "franka_sim_node"), "__name:=franka_sim",
                                        *sim_args], env=self.env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         self.stats.clear()

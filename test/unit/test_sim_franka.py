@@ -134,13 +134,13 @@ class TestPositionInterface:
         """franka's position interface: a 0.3 rad min-jerk move of joint 1 in 1 s is tracked within 2 mrad."""
         q0 = sim.scenario.robot_start.copy()
         err = 0.0
+        prev = q0
         for i in range(1500):
             s = min(1.0, i / 1000)
             qd = q0.copy()
             qd[0] += 0.3 * s**3 * (10 - 15 * s + 6 * s * s)
             sample, _ = sim.begin_sample()
-            if i > 0:
-                err = max(err, float(np.max(np.abs(sample.q - prev))))
+            err = max(err, float(np.max(np.abs(sample.q - prev))))
             sim.advance(Command(CommandKind.POSITION, sim.time_ns, qd))
             prev = qd
         assert sim.franka.mode == RobotMode.MOVE

@@ -170,7 +170,8 @@ class FrankaSimNode:
         self.gt_msg = SimGroundTruth()
         self.gt_msg.header.frame_id = "panda_link0"
         g = cfg["franka_sim"]
-        self.gripper_every = max(1, int(round(1.0 / (float(g.get("gripper", {}).get("status_rate_hz", 100.0)) * sim.dt))))
+        gripper_hz = float(g.get("gripper", {}).get("status_rate_hz", 100.0))
+        self.gripper_every = max(1, int(round(1.0 / (gripper_hz * sim.dt))))
         self.gt_every = max(1, int(round(1.0 / (float(g.get("ground_truth_rate_hz", 100.0)) * sim.dt))))
 
     def _make_endpoints(self) -> None:
@@ -193,7 +194,8 @@ class FrankaSimNode:
         self.pub_mocap = [pub(f"/mocap_node/{b}/pose", PoseStamped, queue_size=None, tcp_nodelay=True)
                           for b in self.sim.mocap.bodies]
         rospy.Subscriber("/franka_control/effort_command", JointState, self._on_effort, queue_size=1, tcp_nodelay=True)
-        rospy.Subscriber("/franka_control/position_command", JointState, self._on_position, queue_size=1, tcp_nodelay=True)
+        rospy.Subscriber("/franka_control/position_command", JointState, self._on_position, queue_size=1,
+                         tcp_nodelay=True)
         rospy.Subscriber("/franka_sim/human/target", PoseStamped, self._on_human_target, queue_size=10)
         rospy.Subscriber("/franka_sim/fault_injection", FaultInjection, self._on_fault_injection, queue_size=20)
         rospy.Subscriber("/hri_assembly_task/task_status", TaskInfo, self._on_task_status, queue_size=20)
@@ -261,7 +263,8 @@ class FrankaSimNode:
 
         def move() -> None:
             T = self.sim.set_human_target(pose)
-            rospy.loginfo(f"franka_sim: the person carries the profile to {np.round(pose.position, 3).tolist()} in {T:.2f} s")
+            where = np.round(pose.position, 3).tolist()
+            rospy.loginfo(f"franka_sim: the person carries the profile to {where} in {T:.2f} s")
 
         self._events.append(move)
 
@@ -422,7 +425,7 @@ class FrankaSimNode:
                 return None, False
             if not attached and waited == self.republish_s:
                 rospy.loginfo_throttle(30.0, "franka_sim: lockstep: waiting for a command answering "
-                                             f"t = {t / 1e9:.3f} s (run with lockstep:=false to go without a controller)")
+                                             f"t = {t / 1e9:.3f} s (lockstep:=false runs without a controller)")
             with self.lock:
                 self._publish_state(t)
         return None, attached
@@ -472,7 +475,8 @@ class FrankaSimNode:
             costs[n_cost % costs.size] = cost
             n_cost += 1
             now = time.monotonic()
-            if free_running and period > 0.0 and now - (wall0 + (sim.time_ns - sim0) / sim.dt_ns * period) > self.max_lag_s:
+            behind = now - (wall0 + (sim.time_ns - sim0) / sim.dt_ns * period)
+            if free_running and period > 0.0 and behind > self.max_lag_s:
                 wall0, sim0 = now, sim.time_ns     # too far behind: restart the pacing from here
             if now - rtf_wall >= 1.0:
                 rtf = (sim.time_ns - rtf_sim) * 1e-9 / (now - rtf_wall)
@@ -485,7 +489,8 @@ class FrankaSimNode:
                 if now >= next_report:
                     rospy.loginfo(
                         f"franka_sim: t = {sim.time_ns / 1e9:.1f} s, real-time factor {rtf:.2f}, node step "
-                        f"{np.median(c):.0f} us (p99 {np.percentile(c, 99):.0f} us), late commands {self.late_commands}, "
+                        f"{np.median(c):.0f} us (p99 {np.percentile(c, 99):.0f} us), "
+                        f"late commands {self.late_commands}, "
                         f"stale {self.inbox.stale}, future {self.inbox.future}, mode {sim.franka.mode.name}"
                     )
                     next_report = now + self.report_period

@@ -12,7 +12,7 @@ carries out:
 | mocap_nan | a tracked body | - | its frames carry NaN |
 | mocap_jump | a tracked body | [dx, dy, dz] [m] in panda_link0, or one number (along x) | its frames are offset |
 | mocap_freeze | a tracked body | - | its frames repeat the last pose (a stale stream) |
-| move_human_profile | - | {position, quaternion} in panda_link0 | the person carries the profile there, and back at the end |
+| move_human_profile | - | {position, quaternion} in panda_link0 | the person carries the profile there, and back |
 | push_arm | - | [fx, fy, fz] [N] in panda_link0 | a force on the end-effector (panda_ee) |
 | pull_profile | - | [fx, fy, fz] [N] in panda_link0 | a force on the robot-held profile's centre of mass |
 | gripper_failure | - | - | the gripper faults (gFLT): it stops and refuses go_to |
@@ -102,8 +102,11 @@ def fault_from_dict(d: Mapping[str, Any], where: str, bodies: Sequence[str]) -> 
         try:
             f.pose = Pose.from_dict(value)
         except (KeyError, TypeError, ValueError, ZeroDivisionError):
-            raise FaultSpecError(f"{where}.value: expected {{position: [x, y, z], quaternion: [w, x, y, z]}}, got {value!r}") from None
-        if not (np.all(np.isfinite(f.pose.position)) and np.all(np.isfinite(f.pose.quat))) or f.pose.position.shape != (3,):
+            raise FaultSpecError(
+                f"{where}.value: expected {{position: [x, y, z], quaternion: [w, x, y, z]}}, got {value!r}") from None
+        p = f.pose
+        finite = np.isfinite(p.position).all() and np.isfinite(p.quat).all()
+        if p.position.shape != (3,) or p.quat.shape != (4,) or not finite:
             raise FaultSpecError(f"{where}.value: non-finite or malformed pose {value!r}")
     return f
 

@@ -172,9 +172,9 @@ class FrankaEmulator:
         elif self.mode == RobotMode.MOVE:
             self.missed_commands += 1
             if self.last_command_ns is not None and t_ns - self.last_command_ns >= self.watchdog_ns:
-                self.fault(data, f"communication_constraints_violation: no command for "
-                                 f"{(t_ns - self.last_command_ns) / 1e6:.0f} ms (watchdog {self.watchdog_ns / 1e6:.0f} ms)",
-                           RobotMode.HOLD)
+                gap_ms = (t_ns - self.last_command_ns) / 1e6
+                self.fault(data, f"communication_constraints_violation: no command for {gap_ms:.0f} ms "
+                                 f"(watchdog {self.watchdog_ns / 1e6:.0f} ms)", RobotMode.HOLD)
             cmd = self._last
         if self.mode != RobotMode.MOVE or cmd is None:
             return
@@ -333,7 +333,8 @@ class FrankaEmulator:
             fast = np.abs(dq) > lim.dq_max
             if fast.any():
                 j = int(np.argmax(fast))
-                self.fault(data, f"joint_velocity_violation: joint {j + 1} at {dq[j]:.3f} rad/s, limit {lim.dq_max[j]:g} rad/s")
+                self.fault(data, f"joint_velocity_violation: joint {j + 1} at {dq[j]:.3f} rad/s, "
+                                 f"limit {lim.dq_max[j]:g} rad/s")
                 return
         if self.check_position:
             out = (q < self._q_low) | (q > self._q_high)

@@ -55,8 +55,10 @@ def calibration_from_config(mocap: Mapping[str, Any]) -> tuple[Pose, Pose]:
         try:
             p = Pose.from_dict(d)
         except (KeyError, TypeError, ValueError):
-            raise MocapConfigError(f"mocap.calibration.{key}: expected {{position: [x, y, z], quaternion: [w, x, y, z]}}") from None
-        if p.position.shape != (3,) or p.quat.shape != (4,) or not (np.all(np.isfinite(p.position)) and np.all(np.isfinite(p.quat))):
+            raise MocapConfigError(
+                f"mocap.calibration.{key}: expected {{position: [x, y, z], quaternion: [w, x, y, z]}}") from None
+        finite = np.isfinite(p.position).all() and np.isfinite(p.quat).all()
+        if p.position.shape != (3,) or p.quat.shape != (4,) or not finite:
             raise MocapConfigError(f"mocap.calibration.{key}: expected 3 + 4 finite numbers")
         out.append(p)
     return out[0], out[1]

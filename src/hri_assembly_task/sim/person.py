@@ -94,7 +94,8 @@ class SimulatedPerson:
         drift_a = float(person.get("drift_amplitude_m", 0.002)) / nd
         drift_r = np.deg2rad(float(person.get("drift_amplitude_deg", 0.5))) / nd
         band = person.get("drift_band_hz", [0.02, 0.15])
-        self._sines = _Sines(rng, [(tremor_band, nt, tremor_a)] * 3 + [(band, nd, drift_a)] * 3 + [(band, nd, drift_r)] * 3)
+        channels = [(tremor_band, nt, tremor_a)] * 3 + [(band, nd, drift_a)] * 3 + [(band, nd, drift_r)] * 3
+        self._sines = _Sines(rng, channels)
         self.drift_max_speed = 2.0 * np.pi * float(band[1]) * float(person.get("drift_amplitude_m", 0.002))
 
     # ------------------------------------------------------------------ commands

@@ -94,7 +94,8 @@ class Scene:
         urdf_path: the robot description; ``robot.urdf`` of the config by default.
     """
 
-    def __init__(self, config: Mapping[str, Any] | None, scenario: Scenario, urdf_path: str | Path | None = None) -> None:
+    def __init__(self, config: Mapping[str, Any] | None, scenario: Scenario,
+                 urdf_path: str | Path | None = None) -> None:
         cfg = load_config() if config is None else config
         robot = cfg["robot"]
         sim = cfg.get("franka_sim")
@@ -220,7 +221,8 @@ class Scene:
         a.forcerange = [-fmax, fmax]
         # The 2F-85's linkage moves both fingers together: the URDF's mimic becomes a joint equality
         # (MuJoCo's URDF import makes one); make sure it exists and is stiff.
-        coupling = [e for e in spec.equalities if e.type == mujoco.mjtEq.mjEQ_JOINT and {e.name1, e.name2} == {left, right}]
+        coupling = [e for e in spec.equalities
+                    if e.type == mujoco.mjtEq.mjEQ_JOINT and {e.name1, e.name2} == {left, right}]
         if not coupling:
             e = spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name1=right, name2=left)
             data = np.zeros(mujoco.mjNEQDATA)
@@ -259,7 +261,8 @@ class Scene:
         mb_size = _vec(prof, "marker_base_size", 3, w)
         friction = float(prof.get("friction", 0.6))
         solref = _vec(sim, "contact_solref", 2, "franka_sim")
-        lengths = {ROBOT_PROFILE: float(prof.get("robot_length", 0.33)), HUMAN_PROFILE: float(prof.get("human_length", 0.35))}
+        lengths = {ROBOT_PROFILE: float(prof.get("robot_length", 0.33)),
+                   HUMAN_PROFILE: float(prof.get("human_length", 0.35))}
         self.profile_lengths = lengths
         self.profile_section = section
         start = {ROBOT_PROFILE: Pose.from_se3(scenario.robot_profile), HUMAN_PROFILE: self.human_start_pose(scenario)}

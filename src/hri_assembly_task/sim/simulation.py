@@ -28,8 +28,8 @@ from .franka import Command, FrankaEmulator, FrankaSample
 from .optitrack import MocapFrame, OptiTrackEmulator
 from .person import SimulatedPerson
 from .robotiq import SimRobotiq2F85
-from .scene import (CAT_FINGER, CAT_HUMAN_PROFILE, CAT_LEFT_PAD, CAT_RIGHT_PAD, CAT_ROBOT, CAT_ROBOT_PROFILE, HUMAN_PROFILE,
-                    N_CAT, ROBOT_PROFILE, Scene)
+from .scene import (CAT_FINGER, CAT_HUMAN_PROFILE, CAT_LEFT_PAD, CAT_RIGHT_PAD, CAT_ROBOT, CAT_ROBOT_PROFILE,
+                    HUMAN_PROFILE, N_CAT, ROBOT_PROFILE, Scene)
 
 # Contact pair flags, looked up by category pair (scene.geom_category).
 PAIR_PROFILES, PAIR_ARM, PAIR_LEFT_PAD, PAIR_RIGHT_PAD = 1, 2, 4, 8
@@ -115,9 +115,7 @@ class Simulation:
         self._frames: list[MocapFrame] = []
         self._force = np.zeros(6)
         self._hand_force = 0.0
-        self._ncon = 0
         self._flags: np.ndarray | None = None
-        self._geoms: np.ndarray | None = None
         self._pushes: list[tuple[str, np.ndarray]] = []
         self._rp = self.scene.profiles[ROBOT_PROFILE]
         self._hp = self.scene.profiles[HUMAN_PROFILE]
@@ -266,14 +264,13 @@ class Simulation:
         """Flag this step's contacts (after mj_step1) and return the bodies the pads touch (-1: none)."""
         d, s = self.data, self.scene
         n = d.ncon
-        self._ncon = n
         if n == 0:
             self._flags = None
             return -1, -1
         g = d.contact.geom[:n]
         c = s.geom_category[g]
         flags = _PAIR_FLAGS[c[:, 0] * N_CAT + c[:, 1]]
-        self._geoms, self._flags = g, flags
+        self._flags = flags
         touching = [-1, -1]
         for k, (bit, cat) in enumerate(((PAIR_LEFT_PAD, CAT_LEFT_PAD), (PAIR_RIGHT_PAD, CAT_RIGHT_PAD))):
             rows = np.flatnonzero(flags & bit)
@@ -325,7 +322,3 @@ class Simulation:
             gt.robot_profile_slip_deg = float(np.rad2deg(quat_angle(now.quat, self._grasp_ref.quat)))
         gt.human_hand_force_n = self._hand_force
         return gt
-
-    def mocap_counts(self) -> np.ndarray:
-        """Frames published so far per tracked body (FrankaState.mocap_frames)."""
-        return self.mocap.published
