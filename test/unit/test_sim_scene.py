@@ -2,13 +2,15 @@
 
 import mujoco
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from hri_assembly_task.sim.scene import HUMAN_PROFILE, ROBOT_PROFILE, Scene
 from hri_assembly_task.sim.simulation import Simulation
+from hri_assembly_task.sim.transforms import Pose
 from hri_assembly_task.task import find_scenario
 
-from sim_helpers import effort
+from sim_helpers import JointPD, drive, effort
 
 
 @pytest.fixture(scope="module")
@@ -97,3 +99,36 @@ class TestZeroCommand:
         assert sim.franka.mode.name == "MOVE"
         drift = np.linalg.norm(sim.franka.sample.O_T_EE[:3, 3] - p0)
         assert drift < 1e-4, f"drift {drift * 1e3:.4f} mm"
+
+
+class TestGroundTruthForces:
+    def test_force_between_the_profiles(self, config):
+        """The person presses the human-held profile's tip 5 mm into the robot-held one lying on the table: the
+        ground truth's profile contact force equals the hand's push (10-25 N) and the maximum is at least it."""
+        cfg = {**config, "franka_sim": {**config["franka_sim"], "person": {
+            **config["franka_sim"]["person"], "tremor_rms_m": 0.0, "drift_amplitude_m": 0.0, "drift_amplitude_deg": 0.0}}}
+        sim = Simulation(cfg)
+        start = Pose.from_se3(sim.scenario.human_profile)     # upright, x_h down: its tip is at +x, below
+        rp = sim.scenario.robot_profile.translation
+        goal = Pose(np.array([rp[0] + 0.1, rp[1], 0.02 + 0.175 - 0.005]), start.quat)
+        sim.set_human_target(goal)
+        for _ in range(3000):
+            sim.step(None)
+        gt = sim.ground_truth()
+        assert 10.0 < gt.profile_contact_force_n < 25.0
+        assert gt.profile_contact_force_n == pytest.approx(gt.human_hand_force_n, rel=0.1)
+        assert gt.profile_contact_force_max_n >= gt.profile_contact_force_n
+        assert gt.arm_contact_force_max_n == 0.0
+
+    def test_force_on_the_arm(self, config, solver):
+        """The fingertips pushed 5 mm into the table: a contact force on the arm is reported, none between the profiles."""
+        sim = Simulation(config)
+        pd = JointPD()
+        q0 = sim.scenario.robot_start
+        q_low = solver.inverse_kinematics(pin.SE3(np.diag([1.0, -1.0, -1.0]), np.array([0.35, 0.2, 0.0025])), q0)
+        drive(sim, pd, q0, q_low, 2.0, 0.3)
+        sim.ground_truth()                      # the maxima restart here
+        drive(sim, pd, q_low, q_low, 0.001, 0.05)
+        gt = sim.ground_truth()
+        assert gt.arm_contact_force_max_n > 1.0
+        assert gt.profile_contact_force_max_n == 0.0
