@@ -18,7 +18,7 @@ from geometry_msgs.msg import PoseStamped
 
 from hri_assembly_task.config import JointLimits
 from hri_assembly_task.msg import Data, SimGroundTruth
-from hri_assembly_task.ros.convert import pose_to_se3, se3_to_pose
+from hri_assembly_task.ros.conversions import pose_to_se3, se3_to_pose
 from hri_assembly_task.ros.params import node_config
 from hri_assembly_task.ros.scripted_operator import ScriptedOperator
 

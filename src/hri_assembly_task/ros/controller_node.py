@@ -28,7 +28,7 @@ from hri_assembly_task.msg import Data, FrankaState, TaskInfo
 
 from ..controller import Controller, RobotSample
 from ..planning import ThreadPlanner
-from .convert import (MessageError, column_major_to_se3, fill_task_info, pose_to_se3, se3_to_pose,
+from .conversions import (MessageError, column_major_to_se3, fill_task_info, pose_to_se3, se3_to_pose,
                       spec_from_task_info, transform_to_se3, wrench_from_array)
 from .params import node_config
 

@@ -29,7 +29,7 @@ from hri_assembly_task.msg import Data, SimGroundTruth, TaskInfo
 from ..alignment import alignment_error
 from ..metrics import motion_window, moving_average
 from ..task import TaskSpec, find_scenario, profiles_from_config
-from .convert import fill_task_info, pose_to_se3
+from .conversions import fill_task_info, pose_to_se3
 from .params import node_config
 
 

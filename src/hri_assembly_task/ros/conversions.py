@@ -1,4 +1,8 @@
-"""Conversions between ROS messages and the core's types (pinocchio SE3, numpy, dataclasses)."""
+"""Conversions between the core's types and ROS messages (no node logic here).
+
+Quaternions: the core keeps them scalar-first [w, x, y, z] (thesis 3.3, MuJoCo); geometry_msgs
+has x, y, z, w fields. Times: the core counts integer nanoseconds of sim time.
+"""
 
 from __future__ import annotations
 
@@ -6,16 +10,53 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
-from geometry_msgs.msg import Pose, Wrench
+from geometry_msgs.msg import Pose as PoseMsg
+from geometry_msgs.msg import Wrench
 
+from ..sim.transforms import Pose
 from ..task import TaskSpec
+
+
+def stamp_ns(stamp: Any) -> int:
+    """A rospy/genpy Time as integer nanoseconds."""
+    return int(stamp.secs) * 1_000_000_000 + int(stamp.nsecs)
+
+
+def set_stamp(stamp: Any, t_ns: int) -> None:
+    """Write integer nanoseconds into an existing rospy/genpy Time (no allocation)."""
+    stamp.secs, stamp.nsecs = divmod(int(t_ns), 1_000_000_000)
+
+
+def pose_to_msg(position: np.ndarray, quat_wxyz: np.ndarray, msg: Any) -> None:
+    """Fill a geometry_msgs/Pose in place from a position [m] and a [w, x, y, z] quaternion."""
+    p, o = msg.position, msg.orientation
+    p.x, p.y, p.z = float(position[0]), float(position[1]), float(position[2])
+    o.w, o.x, o.y, o.z = float(quat_wxyz[0]), float(quat_wxyz[1]), float(quat_wxyz[2]), float(quat_wxyz[3])
+
+
+def msg_to_pose(msg: Any) -> Pose:
+    """A geometry_msgs/Pose as a Pose (quaternion normalised); ValueError when not finite or zero."""
+    p, o = msg.position, msg.orientation
+    pos = np.array([p.x, p.y, p.z], dtype=float)
+    q = np.array([o.w, o.x, o.y, o.z], dtype=float)
+    n = float(np.linalg.norm(q))
+    if not (np.all(np.isfinite(pos)) and np.isfinite(n)) or n < 0.5:
+        raise ValueError(f"pose is not finite or its quaternion is not unit: position {pos}, quaternion {q}")
+    return Pose(pos, q / n)
+
+
+def transform_to_msg(pose: Pose, msg: Any) -> None:
+    """Fill a geometry_msgs/Transform in place."""
+    t, r = msg.translation, msg.rotation
+    t.x, t.y, t.z = (float(v) for v in pose.position)
+    r.w, r.x, r.y, r.z = (float(v) for v in pose.quat)
 
 
 class MessageError(ValueError):
     """A message with values the core must not act on (NaN, a non-unit quaternion, ...)."""
 
 
-def pose_to_se3(p: Pose, unit_tolerance: float = 1e-3) -> pin.SE3:
+def pose_to_se3(p: PoseMsg, unit_tolerance: float = 1e-3) -> pin.SE3:
     """A geometry_msgs/Pose as SE3; MessageError for NaN or a quaternion whose norm is off by more than ``unit_tolerance``."""
     t = np.array([p.position.x, p.position.y, p.position.z])
     q = np.array([p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z])
@@ -28,9 +69,9 @@ def pose_to_se3(p: Pose, unit_tolerance: float = 1e-3) -> pin.SE3:
     return pin.SE3(pin.Quaternion(w, x, y, z).toRotationMatrix(), t)
 
 
-def se3_to_pose(T: pin.SE3, out: Pose | None = None) -> Pose:
+def se3_to_pose(T: pin.SE3, out: PoseMsg | None = None) -> PoseMsg:
     """An SE3 as geometry_msgs/Pose (filled into ``out`` if given)."""
-    msg = out if out is not None else Pose()
+    msg = out if out is not None else PoseMsg()
     x, y, z = (float(v) for v in T.translation)
     msg.position.x, msg.position.y, msg.position.z = x, y, z
     qv = pin.Quaternion(T.rotation)
