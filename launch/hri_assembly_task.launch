@@ -15,6 +15,8 @@
   <arg name="record" default="" doc="if set, rosbag path for the signals of thesis 6.1"/>
   <arg name="controller_mode" default="impedance" doc="impedance (thesis Eq. 3.4) or position"/>
   <arg name="config" default="$(find hri_assembly_task)/config/hri_assembly_task.yaml" doc="every gain, limit, margin and rate"/>
+  <arg name="gripper_driver" default="$(eval 'robotiq_rtu' if use_real_robot else 'sim')" doc="gripper_node's driver: sim (franka_sim's 2F-85) or robotiq_rtu (the real one on Modbus RTU)"/>
+  <arg name="gripper_port" default="/dev/ttyUSB0" doc="robotiq_rtu: the 2F-85's serial port"/>
 
   <param name="/use_sim_time" value="$(eval not use_real_robot)"/>
   <rosparam command="load" file="$(arg config)" ns="hri_assembly_task"/>
@@ -33,7 +35,8 @@
     <param name="mode" value="$(arg controller_mode)"/>
   </node>
   <node pkg="hri_assembly_task" type="gripper_node" name="gripper_node" output="screen">
-    <param name="driver" value="sim" unless="$(arg use_real_robot)"/>
+    <param name="driver" value="$(arg gripper_driver)"/>
+    <param name="port" value="$(arg gripper_port)"/>
   </node>
 
   <node if="$(eval operator == 'scripted')" pkg="hri_assembly_task" type="scripted_operator" name="scripted_operator"

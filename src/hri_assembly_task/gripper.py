@@ -55,7 +55,7 @@ class GripperState:
 
 
 class GripperDriver(ABC):
-    """A Robotiq 2F-85 driver: the emulation in franka_sim, or a real one."""
+    """A Robotiq 2F-85 driver: the emulation in franka_sim, or the real one (robotiq_rtu.py)."""
 
     @abstractmethod
     def go_to(self, width_mm: float, speed_mm_s: float, force_n: float) -> None:
@@ -64,6 +64,9 @@ class GripperDriver(ABC):
     @abstractmethod
     def status(self) -> GripperState | None:
         """The latest status, or None if none has arrived yet."""
+
+    def close(self) -> None:
+        """Release what the driver holds (a serial port, a thread); nothing by default."""
 
 
 @dataclass(frozen=True)

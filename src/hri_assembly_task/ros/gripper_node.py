@@ -3,12 +3,16 @@
 It takes "open", "close" or "grasp" on /gripper_node/command, acknowledges the command on
 /gripper_node/handshake, calls the driver's go_to (speed and force of Eq. 5.2) and reports on
 /gripper_node/feedback one of home_reached, close_reached, grasp_reached or gripper_failure.
-The driver is chosen by the parameter ~driver: "sim" (franka_sim's 2F-85 emulation, the default).
+The driver is chosen by the parameter ~driver: "sim" (franka_sim's 2F-85 emulation, the default)
+or "robotiq_rtu" (the real 2F-85 on Modbus RTU, with ~port, ~baud and ~slave_id; defaults from the
+``robotiq_rtu`` section of the configuration). A driver that cannot start ends the node with the reason.
 """
 
 from __future__ import annotations
 
+import sys
 import threading
+from typing import Any, Callable, Mapping
 
 import rospy
 from std_msgs.msg import String
@@ -17,6 +21,7 @@ from hri_assembly_task.msg import GripperStatus
 from hri_assembly_task.srv import GripperGoTo
 
 from ..gripper import COMMANDS, GripperCommandTracker, GripperDriver, GripperError, GripperParams, GripperState
+from ..robotiq_rtu import RobotiqRtuDriver
 from .params import node_config
 
 
@@ -48,7 +53,18 @@ class SimGripperDriver(GripperDriver):
             return self._status
 
 
-DRIVERS = {"sim": SimGripperDriver}
+def robotiq_rtu_driver(cfg: Mapping[str, Any]) -> GripperDriver:
+    """The real 2F-85 on the serial port ~port (~baud, ~slave_id), activated."""
+    section = cfg["robotiq_rtu"]
+    return RobotiqRtuDriver.from_config(section, port=str(rospy.get_param("~port", section["port"])),
+                                        baud=int(rospy.get_param("~baud", section["baud"])),
+                                        slave_id=int(rospy.get_param("~slave_id", section["slave_id"])))
+
+
+DRIVERS: dict[str, Callable[[Mapping[str, Any]], GripperDriver]] = {
+    "sim": lambda cfg: SimGripperDriver(),
+    "robotiq_rtu": robotiq_rtu_driver,
+}
 
 
 class GripperNode:
@@ -57,7 +73,8 @@ class GripperNode:
         name = rospy.get_param("~driver", "sim")
         if name not in DRIVERS:
             raise ValueError(f"~driver {name!r} is not one of {sorted(DRIVERS)}")
-        self.driver = DRIVERS[name]()
+        self.driver = DRIVERS[name](cfg)
+        rospy.on_shutdown(self.driver.close)
         self.tracker = GripperCommandTracker(GripperParams.from_config(cfg))
         self._lock = threading.Lock()
         self.pub_handshake = rospy.Publisher("/gripper_node/handshake", String, queue_size=10)
@@ -93,5 +110,9 @@ class GripperNode:
 
 def main() -> None:
     rospy.init_node("gripper_node")
-    GripperNode()
+    try:
+        GripperNode()
+    except (GripperError, ValueError, rospy.ROSException) as e:
+        rospy.logfatal("gripper_node: cannot start: %s", e)
+        sys.exit(1)
     rospy.spin()
