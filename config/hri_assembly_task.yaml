@@ -215,8 +215,10 @@ scene_markers:
   # parameter of the same name. Published: <markers_topic>/tracked, /ground_truth and /state.
   robot_profile_topic: /mocap_node/robot_profile/pose
   human_profile_topic: /mocap_node/human_profile/pose
+  human_hand_topic: /mocap_node/human_hand/pose
   ground_truth_topic: /franka_sim/ground_truth
   task_status_topic: /hri_assembly_task/task_status
+  f_ext_topic: /franka_state_controller/F_ext
   markers_topic: /hri_assembly_task/scene_markers
   profiles:
     robot_profile: {length: 0.33}     # [m] thesis 5.1.1
@@ -232,3 +234,10 @@ scene_markers:
   text_position: [0.0, 0.0, 0.95]     # [m] in panda_link0, above the robot
   text_height: 0.045                  # [m] of a capital letter
   text_width: 48                      # [-] characters per line of the alert
+  hand_size: [0.09, 0.07, 0.10]       # [m] diameters of the hand's ellipsoid (franka_sim's: semi-axes 45, 35, 50 mm)
+  # The external force (F_ext: franka's O_F_ext_hat_K, the force on the end-effector, in panda_link0)
+  # as an arrow from panda_ee (tf), published on <markers_topic>/wrench.
+  wrench_scale: 0.02                  # [m/N] 10 N = 0.2 m, as the WrenchStamped display had it
+  wrench_min_force: 0.5               # [N] below this, no arrow (ours: it would be shorter than 1 cm)
+  wrench_shaft_diameter: 0.012        # [m]
+  wrench_head_diameter: 0.025         # [m]

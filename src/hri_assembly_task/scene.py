@@ -1,10 +1,12 @@
 """What RViz shows of the cell besides the robot (thesis 5.1.1, Figure 5.2), without ROS.
 
 Both profiles as boxes at their tracked (motion-capture) poses and at the simulator's ground
-truth, each with its marker base at the negative-x end (docs/interfaces.md, profile frames), and a
-text with the controller's state and alert. A body whose pose stops arriving is greyed out, then
-removed, so a frozen box never passes for a tracked one. ``scripts/scene_markers`` turns the
-:class:`MarkerSpec` list into visualization_msgs/MarkerArray.
+truth, each with its marker base at the negative-x end (docs/interfaces.md, profile frames); the
+person's hand (body ``human_hand``) as an ellipsoid from the same two sources; the external force
+on the end-effector as an arrow from panda_ee; and a text with the controller's state and alert.
+A body (or force) that stops arriving is greyed out, then removed (the force: removed), so a frozen
+marker never passes for a live one. ``scripts/scene_markers`` turns the :class:`MarkerSpec` list
+into visualization_msgs/MarkerArray.
 
 Poses are ROS-style: position [m] and quaternion ``(x, y, z, w)``.
 """
@@ -23,17 +25,24 @@ from .gui.model import ALERT_ERROR, ALERT_WARN, mode_label
 TRACKED = "tracked"
 GROUND_TRUTH = "ground_truth"
 STATE = "state"
+WRENCH = "wrench"
 SOURCES = (TRACKED, GROUND_TRUTH)
 BODIES = ("robot_profile", "human_profile")
+HAND = "human_hand"
+#: Every body drawn from motion capture and ground truth: the profiles, then the hand (marker id 4).
+DRAWN_BODIES = (*BODIES, HAND)
+HAND_ID = 2 * len(BODIES)
 
 #: RGBA of the profiles (RViz' dark background), of a marker base, and of a stale body.
-BODY_COLOURS = {"robot_profile": (0.25, 0.5, 0.95, 1.0), "human_profile": (0.95, 0.55, 0.1, 1.0)}
+BODY_COLOURS = {"robot_profile": (0.25, 0.5, 0.95, 1.0), "human_profile": (0.95, 0.55, 0.1, 1.0),
+                HAND: (0.9, 0.72, 0.6, 1.0)}
 BASE_COLOUR = (0.12, 0.12, 0.12, 1.0)
 STALE_COLOUR = (0.55, 0.55, 0.55, 0.45)
 #: Ground truth is drawn see-through so that the tracked box inside it stays visible.
 GROUND_TRUTH_ALPHA = 0.35
 TEXT_COLOURS = {ALERT_WARN: (1.0, 0.65, 0.1, 1.0), ALERT_ERROR: (1.0, 0.25, 0.2, 1.0)}
 TEXT_COLOUR = (0.95, 0.95, 0.95, 1.0)
+WRENCH_COLOUR = (0.8, 0.2, 0.2, 1.0)
 
 FRESH, STALE, GONE = "fresh", "stale", "gone"
 
@@ -93,8 +102,10 @@ class Pose:
 
 @dataclass(frozen=True)
 class MarkerSpec:
-    """One RViz marker: kind "cube", "text" or "delete"; pose in the scene's frame; scale [m]
-    (a text's height is scale[2]); rgba 0-1."""
+    """One RViz marker: kind "cube", "sphere" (an ellipsoid of diameters ``scale``), "arrow",
+    "text" or "delete"; pose in the scene's frame; scale [m] (a text's height is scale[2]; an
+    arrow's shaft diameter, head diameter, head length); rgba 0-1; an arrow runs from points[0] to
+    points[1] [m]."""
 
     ns: str
     id: int
@@ -103,6 +114,7 @@ class MarkerSpec:
     scale: tuple[float, float, float] = (0.0, 0.0, 0.0)
     rgba: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
     text: str = ""
+    points: tuple[tuple[float, float, float], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -113,7 +125,9 @@ class SceneConfig:
     marker base (along x, y, z of the profile) [m]; stale_after_s / remove_after_s: a body not seen
     for longer is greyed / removed [s]; status_timeout_s: the state text says "controller not
     running" after this long without a status [s]; text_position [m] and text_height [m] of the
-    state text; text_width: characters per line of the alert.
+    state text; text_width: characters per line of the alert; hand_size: diameters of the hand's
+    ellipsoid [m]; wrench_scale: arrow length per newton [m/N]; wrench_min_force: no arrow below
+    this force [N]; wrench_shaft: the arrow's shaft and head diameters [m].
     """
 
     lengths: Mapping[str, float]
@@ -125,6 +139,10 @@ class SceneConfig:
     text_position: tuple[float, float, float]
     text_height: float
     text_width: int
+    hand_size: tuple[float, float, float]
+    wrench_scale: float
+    wrench_min_force: float
+    wrench_shaft: tuple[float, float]
 
     @classmethod
     def from_config(cls, section: Mapping[str, Any]) -> "SceneConfig":
@@ -140,11 +158,18 @@ class SceneConfig:
                 text_position=_triple(section["text_position"], "text_position"),
                 text_height=float(section["text_height"]),
                 text_width=int(section["text_width"]),
+                hand_size=_triple(section["hand_size"], "hand_size"),
+                wrench_scale=float(section["wrench_scale"]),
+                wrench_min_force=float(section["wrench_min_force"]),
+                wrench_shaft=(float(section["wrench_shaft_diameter"]), float(section["wrench_head_diameter"])),
             )
         except KeyError as e:
             raise ValueError(f"scene_markers: missing {e}") from None
         positive = {"profile_width": cfg.width, "stale_after_s": cfg.stale_after_s, "text_height": cfg.text_height,
-                    "status_timeout_s": cfg.status_timeout_s, **{f"profiles.{b}.length": v for b, v in cfg.lengths.items()}}
+                    "status_timeout_s": cfg.status_timeout_s, **{f"profiles.{b}.length": v for b, v in cfg.lengths.items()},
+                    **{f"hand_size[{i}]": v for i, v in enumerate(cfg.hand_size)}, "wrench_scale": cfg.wrench_scale,
+                    "wrench_min_force": cfg.wrench_min_force, "wrench_shaft_diameter": cfg.wrench_shaft[0],
+                    "wrench_head_diameter": cfg.wrench_shaft[1]}
         for name, v in positive.items():
             if not math.isfinite(v) or v <= 0.0:
                 raise ValueError(f"scene_markers.{name}: {v!r} must be a positive number")
@@ -172,21 +197,37 @@ class _Status:
     at: float
 
 
+@dataclass
+class _Force:
+    force: tuple[float, float, float]
+    at: float
+
+
 class SceneModel:
-    """The latest poses of both profiles from each source and the controller's last status; turns
-    them into markers for a given time (a monotonic clock [s])."""
+    """The latest poses of the profiles and the hand from each source, the external force and the
+    controller's last status; turns them into markers for a given time (a monotonic clock [s])."""
 
     def __init__(self, config: SceneConfig) -> None:
         self.config = config
         self._seen: dict[tuple[str, str], _Seen] = {}
         self._status: _Status | None = None
+        self._force: _Force | None = None
+        self._arrow_drawn = False
 
     def update_body(self, source: str, body: str, pose: Pose, now: float) -> None:
-        """A new pose of ``body`` ("robot_profile" / "human_profile") from ``source`` ("tracked" /
-        "ground_truth"), in the scene's frame."""
-        if source not in SOURCES or body not in BODIES:
+        """A new pose of ``body`` ("robot_profile", "human_profile", "human_hand") from ``source``
+        ("tracked" / "ground_truth"), in the scene's frame."""
+        if source not in SOURCES or body not in DRAWN_BODIES:
             raise ValueError(f"unknown source / body {source!r} / {body!r}")
         self._seen[(source, body)] = _Seen(pose, now)
+
+    def update_force(self, force: Sequence[float], now: float) -> None:
+        """The external force on the end-effector, in the scene's frame [N] (franka's O_F_ext_hat_K:
+        the force the environment exerts on the robot). InvalidPose for a non-finite one."""
+        f = np.asarray(force, dtype=float)
+        if f.shape != (3,) or not np.all(np.isfinite(f)):
+            raise InvalidPose(f"external force: expected 3 finite numbers, got {list(f)}")
+        self._force = _Force((float(f[0]), float(f[1]), float(f[2])), now)
 
     def update_status(self, state: str, step: int, steps: int, alert: str, alert_level: int, mode: str,
                       now: float) -> None:
@@ -229,7 +270,38 @@ class SceneModel:
             base_pose = Pose.checked(pose.apply((-0.5 * length + 0.5 * bx, 0.0, 0.0)), pose.quaternion)
             out.append(MarkerSpec(source, box_id, "cube", pose, (length, w, w), colour))
             out.append(MarkerSpec(source, base_id, "cube", base_pose, self.config.marker_base, base_colour))
+        fresh = self.freshness(source, HAND, now)
+        if fresh == GONE:
+            out.append(MarkerSpec(source, HAND_ID, "delete"))
+        elif fresh is not None:
+            colour = STALE_COLOUR if fresh == STALE else BODY_COLOURS[HAND]
+            if fresh == FRESH and source == GROUND_TRUTH:
+                colour = (*colour[:3], GROUND_TRUTH_ALPHA)
+            out.append(MarkerSpec(source, HAND_ID, "sphere", self._seen[(source, HAND)].pose, self.config.hand_size, colour))
         return out
+
+    def wrench_markers(self, ee_position: Sequence[float] | None, now: float) -> list[MarkerSpec]:
+        """The external force as an arrow (ns "wrench", id 0) from the end-effector's position [m]
+        to ee + wrench_scale * F, with its magnitude as a text (id 1) past the head. Deleted (once
+        drawn) when the force is below wrench_min_force, older than stale_after_s, or the
+        end-effector's position is unknown."""
+        c = self.config
+        f = self._force
+        force = np.asarray(f.force if f is not None else (0.0, 0.0, 0.0))
+        magnitude = float(np.linalg.norm(force))
+        if f is None or ee_position is None or now - f.at > c.stale_after_s or magnitude < c.wrench_min_force:
+            drawn, self._arrow_drawn = self._arrow_drawn, False
+            return [MarkerSpec(WRENCH, 0, "delete"), MarkerSpec(WRENCH, 1, "delete")] if drawn else []
+        tail = np.asarray(ee_position, dtype=float)
+        head = tail + c.wrench_scale * force
+        label = head + (0.5 * c.text_height) * force / magnitude
+        self._arrow_drawn = True
+        h = c.text_height
+        return [
+            MarkerSpec(WRENCH, 0, "arrow", scale=(c.wrench_shaft[0], c.wrench_shaft[1], 0.0), rgba=WRENCH_COLOUR,
+                       points=(_point(tail), _point(head))),
+            MarkerSpec(WRENCH, 1, "text", Pose(_point(label)), (h, h, h), WRENCH_COLOUR, f"{magnitude:.1f} N"),
+        ]
 
     def state_text(self, now: float) -> str:
         """The state text: state and step, collaborative mode, the alert wrapped; or "controller
@@ -253,6 +325,10 @@ class SceneModel:
         colour = TEXT_COLOURS.get(level, TEXT_COLOUR)
         h = self.config.text_height
         return MarkerSpec(STATE, 0, "text", Pose(self.config.text_position), (h, h, h), colour, self.state_text(now))
+
+
+def _point(v: np.ndarray) -> tuple[float, float, float]:
+    return float(v[0]), float(v[1]), float(v[2])
 
 
 def _triple(value: Any, name: str) -> tuple[float, float, float]:

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""scripts/scene_markers draws both profiles where motion capture and the simulator put them (in
-panda_link0, through the static tf chain this test publishes), greys out and removes a lost body,
-and shows the state; then RViz loads rviz/hri_assembly_task.rviz on a private Xvfb, subscribes to
-every topic of its displays, stays up and logs no error."""
+"""scripts/scene_markers draws both profiles and the person's hand where motion capture and the
+simulator put them (in panda_link0, through the static tf chain this test publishes), the external
+force as an arrow from panda_ee (robot_state_publisher's tf at the ready pose), greys out and
+removes a lost body, and shows the state; then RViz loads rviz/hri_assembly_task.rviz on a private
+Xvfb, subscribes to every topic of its displays, stays up and logs no error."""
 
 from __future__ import annotations
 
@@ -20,13 +21,14 @@ import rosgraph
 import rospy
 import rostest
 import tf2_ros
-from geometry_msgs.msg import PoseStamped, TransformStamped
+from geometry_msgs.msg import PoseStamped, TransformStamped, WrenchStamped
 from visualization_msgs.msg import Marker, MarkerArray
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from xvfb_display import Xvfb, wait_for  # noqa: E402
 
-from hri_assembly_task.config import package_path  # noqa: E402
+from hri_assembly_task.config import load_config, package_path  # noqa: E402
+from hri_assembly_task.kinematics import KinematicsSolver  # noqa: E402
 from hri_assembly_task.msg import SimGroundTruth, TaskInfo  # noqa: E402
 from hri_assembly_task.scene import STALE_COLOUR  # noqa: E402
 
@@ -39,9 +41,13 @@ T_BASE_LINK0 = pin.SE3(pin.rpy.rpyToMatrix(0.02, -0.01, 0.3), np.array([0.03, 0.
 # Profiles in world: the robot's lying on the table, the person's upright (x down).
 T_WORLD_ROBOT = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, 0.7), np.array([0.9, -0.1, 0.06]))
 T_WORLD_HUMAN = pin.SE3(pin.rpy.rpyToMatrix(0.0, np.pi / 2, 0.0), np.array([0.7, 0.2, 0.4]))
+T_WORLD_HAND = pin.SE3(pin.rpy.rpyToMatrix(0.3, 0.2, -1.0), np.array([0.72, 0.21, 0.52]))
 # Ground truth, already in panda_link0.
 GT_ROBOT = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, -0.3), np.array([0.45, -0.25, 0.01]))
 GT_HUMAN = pin.SE3(pin.rpy.rpyToMatrix(0.1, np.pi / 2, 0.0), np.array([0.6, 0.05, 0.3]))
+GT_HAND = pin.SE3(pin.rpy.rpyToMatrix(-0.2, 0.4, 0.1), np.array([0.62, 0.06, 0.42]))
+# The external force on the end-effector, in panda_link0 [N].
+F_EXT = np.array([6.0, -12.0, 9.0])
 
 
 def fill_pose(T: pin.SE3, pose) -> None:
@@ -88,16 +94,18 @@ class Feeder:
 
     def __init__(self) -> None:
         self.mocap = {b: rospy.Publisher(f"/mocap_node/{b}/pose", PoseStamped, queue_size=10)
-                      for b in ("robot_profile", "human_profile")}
+                      for b in ("robot_profile", "human_profile", "human_hand")}
+        self.wrench = rospy.Publisher("/franka_state_controller/F_ext", WrenchStamped, queue_size=10)
         self.gt = rospy.Publisher("/franka_sim/ground_truth", SimGroundTruth, queue_size=10)
         self.status = rospy.Publisher("/hri_assembly_task/task_status", TaskInfo, queue_size=10)
-        self.live = {"robot_profile": True, "human_profile": True, "ground_truth": True, "status": True}
+        self.live = {"robot_profile": True, "human_profile": True, "human_hand": True, "ground_truth": True,
+                     "status": True, "wrench": True}
         threading.Thread(target=self._loop, daemon=True).start()
 
     def _loop(self) -> None:
         k = 0
         while not rospy.is_shutdown():
-            for body, T in (("robot_profile", T_WORLD_ROBOT), ("human_profile", T_WORLD_HUMAN)):
+            for body, T in (("robot_profile", T_WORLD_ROBOT), ("human_profile", T_WORLD_HUMAN), ("human_hand", T_WORLD_HAND)):
                 if self.live[body]:
                     msg = PoseStamped()
                     msg.header.frame_id, msg.header.stamp = "world", rospy.Time.now()
@@ -107,8 +115,13 @@ class Feeder:
                 gt = SimGroundTruth()
                 fill_pose(GT_ROBOT, gt.robot_profile)
                 fill_pose(GT_HUMAN, gt.human_profile)
-                gt.human_hand.orientation.w = 1.0
+                fill_pose(GT_HAND, gt.human_hand)
                 self.gt.publish(gt)
+            if self.live["wrench"]:
+                w = WrenchStamped()
+                w.header.frame_id, w.header.stamp = "panda_link0", rospy.Time.now()
+                w.wrench.force.x, w.wrench.force.y, w.wrench.force.z = F_EXT
+                self.wrench.publish(w)
             if k % 5 == 0 and self.live["status"]:
                 self.status.publish(TaskInfo(state="ALIGNMENT", step=6, steps=9, alert="Hold your profile still.",
                                              alert_level=TaskInfo.ALERT_INFO, collaborative_mode=TaskInfo.MODE_PFL))
@@ -127,6 +140,7 @@ class TestSceneAndRviz(unittest.TestCase):
         cls.tracked = Latest(f"{MARKERS}/tracked")
         cls.truth = Latest(f"{MARKERS}/ground_truth")
         cls.state = Latest(f"{MARKERS}/state")
+        cls.wrench = Latest(f"{MARKERS}/wrench")
         cls.feeder = Feeder()
 
     def wait(self, condition, what: str) -> None:
@@ -158,6 +172,36 @@ class TestSceneAndRviz(unittest.TestCase):
         self.wait(lambda: self.truth.get("ground_truth", 2), "the ground-truth markers")
         self.assert_pose(self.truth.get("ground_truth", 0), GT_ROBOT)
         self.assert_pose(self.truth.get("ground_truth", 2), GT_HUMAN)
+
+    def test_1b_hand(self) -> None:
+        """The person's hand: an ellipsoid (id 4) at its mocap pose through the tf chain and at its
+        ground truth (1e-6 m / rad)."""
+        T_link0_world = (T_WORLD_BASE * T_BASE_LINK0).inverse()
+        self.wait(lambda: self.tracked.get("tracked", 4) and self.truth.get("ground_truth", 4), "both hand markers")
+        tracked, truth = self.tracked.get("tracked", 4), self.truth.get("ground_truth", 4)
+        self.assertEqual((tracked.type, truth.type), (Marker.SPHERE, Marker.SPHERE))
+        self.assert_pose(tracked, T_link0_world * T_WORLD_HAND)
+        self.assert_pose(truth, GT_HAND)
+
+    def test_1c_force_arrow_at_panda_ee(self) -> None:
+        """F_ext (panda_link0) is an arrow from panda_ee, where robot_state_publisher puts it at the
+        ready pose (FK, 1e-5 m), 0.02 m per newton long, labelled with its magnitude; without F_ext
+        the arrow is deleted."""
+        cfg = load_config()
+        ee = KinematicsSolver(config=cfg).forward_kinematics(cfg["robot"]["ready_pose"], "panda_ee").translation
+        self.wait(lambda: self.wrench.get("wrench", 0) and self.wrench.get("wrench", 0).action == Marker.ADD, "the arrow")
+        arrow, label = self.wrench.get("wrench", 0), self.wrench.get("wrench", 1)
+        self.assertEqual((arrow.type, arrow.header.frame_id, len(arrow.points)), (Marker.ARROW, "panda_link0", 2))
+        tail, head = (np.array([p.x, p.y, p.z]) for p in arrow.points)
+        np.testing.assert_allclose(tail, ee, atol=1e-5)
+        np.testing.assert_allclose(head - tail, 0.02 * F_EXT, atol=1e-9)
+        self.assertEqual(label.text, f"{np.linalg.norm(F_EXT):.1f} N")
+        self.feeder.live["wrench"] = False
+        try:
+            self.wait(lambda: self.wrench.get("wrench", 0).action == Marker.DELETE, "the arrow to be deleted")
+        finally:
+            self.feeder.live["wrench"] = True
+        self.wait(lambda: self.wrench.get("wrench", 0).action == Marker.ADD, "the arrow to come back")
 
     def test_2_state_text(self) -> None:
         """The state text shows the state, its step and the alert."""
@@ -199,8 +243,8 @@ class TestSceneAndRviz(unittest.TestCase):
         """RViz opens rviz/hri_assembly_task.rviz (its window title names it), subscribes to every
         display's topic, is still up 3 s later, and logs no ERROR (a screenshot goes to test_artifacts)."""
         config = package_path("rviz", "hri_assembly_task.rviz")
-        topics = {f"{MARKERS}/tracked", f"{MARKERS}/ground_truth", f"{MARKERS}/state", "/hri_assembly_task/target_pose",
-                  "/hri_assembly_task/planned_path", "/franka_state_controller/F_ext", "/tf", "/tf_static"}
+        topics = {f"{MARKERS}/tracked", f"{MARKERS}/ground_truth", f"{MARKERS}/wrench", f"{MARKERS}/state",
+                  "/hri_assembly_task/target_pose", "/hri_assembly_task/planned_path", "/tf", "/tf_static"}
         master = rosgraph.Master("/test_scene_rviz")
 
         def rviz_topics() -> set[str]:

@@ -42,14 +42,16 @@ def test_gui_topics_in_the_contract(config, contract):
 
 
 def test_scene_inputs_in_the_contract(config, contract):
-    """scene_markers reads the contract's mocap, ground-truth and status topics."""
+    """scene_markers reads the contract's mocap (profiles and hand), ground-truth, F_ext and status
+    topics, and publishes its four marker topics."""
     s = config["scene_markers"]
     assert contract["/mocap_node/<body>/pose"] == "geometry_msgs/PoseStamped"
-    assert s["robot_profile_topic"] == "/mocap_node/robot_profile/pose"
-    assert s["human_profile_topic"] == "/mocap_node/human_profile/pose"
+    for body in ("robot_profile", "human_profile", "human_hand"):
+        assert s[f"{body}_topic"] == f"/mocap_node/{body}/pose"
     assert contract[s["ground_truth_topic"]] == "hri_assembly_task/SimGroundTruth"
     assert contract[s["task_status_topic"]] == "hri_assembly_task/TaskInfo"
-    for ns in ("tracked", "ground_truth", "state"):
+    assert contract[s["f_ext_topic"]] == "geometry_msgs/WrenchStamped"
+    for ns in ("tracked", "ground_truth", "wrench", "state"):
         assert contract[f"{s['markers_topic']}/{ns}"] == "visualization_msgs/MarkerArray"
 
 
@@ -69,7 +71,8 @@ def test_rviz_classes_exist():
 
 def test_rviz_topics_are_the_contract(rviz_config, contract):
     """Each subscribing display reads a topic of the contract with the type it displays; together
-    they cover the target pose, the planned path, F_ext and the three marker topics."""
+    they cover the target pose, the planned path and the four marker topics (F_ext as the arrow at
+    panda_ee: RViz' WrenchStamped display would draw it at panda_link0's origin)."""
     seen = set()
     for d in displays(rviz_config):
         topic = d.get("Topic") or d.get("Marker Topic")
@@ -78,9 +81,9 @@ def test_rviz_topics_are_the_contract(rviz_config, contract):
         assert d["Class"] in DISPLAY_TYPES, d["Name"]
         assert contract.get(topic) == DISPLAY_TYPES[d["Class"]], f"{d['Name']}: {topic}"
         seen.add(topic)
-    assert seen == {"/hri_assembly_task/target_pose", "/hri_assembly_task/planned_path", "/franka_state_controller/F_ext",
+    assert seen == {"/hri_assembly_task/target_pose", "/hri_assembly_task/planned_path",
                     "/hri_assembly_task/scene_markers/tracked", "/hri_assembly_task/scene_markers/ground_truth",
-                    "/hri_assembly_task/scene_markers/state"}
+                    "/hri_assembly_task/scene_markers/wrench", "/hri_assembly_task/scene_markers/state"}
 
 
 def test_rviz_frame_model_and_tf(rviz_config, config):

@@ -1,4 +1,5 @@
-"""RViz scene markers: profile boxes at their poses, marker bases, staleness, the state text."""
+"""RViz scene markers: profile boxes at their poses, marker bases, the hand, staleness, the
+external-force arrow at panda_ee, the state text."""
 
 
 import numpy as np
@@ -7,7 +8,7 @@ import pytest
 
 from hri_assembly_task.config import load_config
 from hri_assembly_task.scene import (
-    GROUND_TRUTH, STALE_COLOUR, TRACKED, InvalidPose, Pose, SceneConfig, SceneModel,
+    GROUND_TRUTH, HAND, STALE_COLOUR, TRACKED, WRENCH, InvalidPose, Pose, SceneConfig, SceneModel,
 )
 
 
@@ -79,6 +80,69 @@ class TestProfiles:
     def test_unseen_bodies_absent(self, scene):
         """A body never seen yields no marker (nothing invented)."""
         assert scene.body_markers(TRACKED, now=0.0) == []
+
+
+class TestHand:
+    def test_hand_ellipsoid_after_the_profiles(self, scene, config):
+        """The hand is an ellipsoid (id 4, after both profiles' ids) of the configured diameters at its
+        pose; from ground truth see-through; grey when stale, deleted when gone."""
+        T = pin.SE3(pin.rpy.rpyToMatrix(0.2, 0.1, -0.4), np.array([0.55, 0.1, 0.32]))
+        scene.update_body(TRACKED, HAND, pin_pose(T), now=0.0)
+        scene.update_body(GROUND_TRUTH, HAND, pin_pose(T), now=0.0)
+        (hand,) = scene.body_markers(TRACKED, now=0.1)
+        assert (hand.ns, hand.id, hand.kind) == (TRACKED, 4, "sphere")
+        np.testing.assert_allclose(hand.pose.position, T.translation, atol=1e-12)
+        np.testing.assert_allclose(hand.pose.rotation(), T.rotation, atol=1e-12)
+        assert hand.scale == tuple(config["scene_markers"]["hand_size"])
+        assert hand.rgba[3] == 1.0 and scene.body_markers(GROUND_TRUTH, now=0.1)[0].rgba[3] < 1.0
+        cfg = config["scene_markers"]
+        assert scene.body_markers(TRACKED, now=1.1 * cfg["stale_after_s"])[0].rgba == STALE_COLOUR
+        assert [(m.kind, m.id) for m in scene.body_markers(TRACKED, now=1.1 * cfg["remove_after_s"])] == [("delete", 4)]
+
+    def test_unknown_body_refused(self, scene):
+        """Only the profiles and the hand are drawn."""
+        with pytest.raises(ValueError, match="unknown"):
+            scene.update_body(TRACKED, "human_elbow", Pose((0.0, 0.0, 0.0)), now=0.0)
+
+
+class TestWrench:
+    def test_arrow_from_the_end_effector(self, scene, config):
+        """The arrow runs from panda_ee's position to ee + 0.02 m/N * F (F in panda_link0), with the
+        magnitude written past its head."""
+        ee = (0.31, -0.02, 0.42)
+        scene.update_force((10.0, -5.0, 20.0), now=0.0)
+        arrow, label = scene.wrench_markers(ee, now=0.01)
+        k = config["scene_markers"]["wrench_scale"]
+        assert k == 0.02
+        assert (arrow.ns, arrow.id, arrow.kind, label.id, label.kind) == (WRENCH, 0, "arrow", 1, "text")
+        np.testing.assert_allclose(arrow.points[0], ee, atol=1e-12)
+        np.testing.assert_allclose(arrow.points[1], np.add(ee, (0.2, -0.1, 0.4)), atol=1e-12)
+        assert label.text == "22.9 N"
+        along = np.subtract(label.pose.position, arrow.points[1])
+        assert np.cross(along, (10.0, -5.0, 20.0)) == pytest.approx(np.zeros(3), abs=1e-12) and along @ (10, -5, 20) > 0
+
+    def test_small_stale_or_unplaced_force_deleted(self, scene, config):
+        """No arrow below wrench_min_force, after stale_after_s without F_ext, or without panda_ee in
+        tf; an arrow once drawn is deleted (once), never left frozen."""
+        cfg = config["scene_markers"]
+        ee = (0.3, 0.0, 0.5)
+        scene.update_force((0.0, 0.0, 0.9 * cfg["wrench_min_force"]), now=0.0)
+        assert scene.wrench_markers(ee, now=0.0) == []
+        scene.update_force((0.0, 0.0, 3.0), now=1.0)
+        assert scene.wrench_markers(ee, now=1.0)[0].kind == "arrow"
+        assert [m.kind for m in scene.wrench_markers(None, now=1.0)] == ["delete", "delete"]
+        assert scene.wrench_markers(None, now=1.0) == []
+        assert scene.wrench_markers(ee, now=1.0)[0].kind == "arrow"
+        gone = scene.wrench_markers(ee, now=1.0 + 1.1 * cfg["stale_after_s"])
+        assert [(m.kind, m.id) for m in gone] == [("delete", 0), ("delete", 1)]
+        assert scene.wrench_markers(ee, now=1.0 + 1.2 * cfg["stale_after_s"]) == []
+
+    def test_non_finite_force_refused(self, scene):
+        """A NaN force raises InvalidPose and leaves the last good one in place."""
+        scene.update_force((1.0, 2.0, 2.0), now=0.0)
+        with pytest.raises(InvalidPose):
+            scene.update_force((float("nan"), 0.0, 0.0), now=0.0)
+        assert scene.wrench_markers((0.0, 0.0, 0.0), now=0.0)[1].text == "3.0 N"
 
 
 class TestStateText:
