@@ -18,6 +18,7 @@ add_message_files(
   FrankaState.msg
   GripperStatus.msg
   SimGroundTruth.msg
+  FaultInjection.msg
 )
 
 add_service_files(
@@ -37,7 +38,10 @@ catkin_package(
 )
 
 file(GLOB NODE_SCRIPTS RELATIVE ${PROJECT_SOURCE_DIR} scripts/*)
-catkin_install_python(PROGRAMS ${NODE_SCRIPTS}
+# Plain install, not catkin_install_python: its devel-space relays (and their copies in the build
+# space, which lies inside the package as .ws/) would make `rosrun hri_assembly_task GUI.py`
+# ambiguous; the scripts run from the source tree with the venv's python3 first on PATH.
+install(PROGRAMS ${NODE_SCRIPTS}
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

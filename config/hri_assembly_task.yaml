@@ -208,6 +208,15 @@ gui:
   status_timeout_s: 1.0         # [s]
   poll_period_s: 0.05           # [s] how often the Tk loop takes in ROS messages and rechecks the timeout
   max_alert_lines: 500          # [-] lines the "Human alerts" log keeps
+  # The "Simulated person" panel, shown only next to franka_sim (/franka_sim/human/target has a
+  # subscriber, or /use_sim_time is set): nudges of the person's profile from its ground truth.
+  human_target_topic: /franka_sim/human/target
+  ground_truth_topic: /franka_sim/ground_truth
+  fault_injection_topic: /franka_sim/fault_injection
+  sim_person_step_m: 0.01       # [m] a translation nudge along x, y or z of panda_link0
+  sim_person_tilt_deg: 5.0      # [deg] a tilt about the profile's own y axis
+  ground_truth_timeout_s: 1.0   # [s] nudges need a ground truth this fresh (wall clock; franka_sim sends 100 Hz)
+  occlusion_s: 1.0              # [s] "Occlude": the person's profile is not published this long (mocap_loss)
 
 scene_markers:
   # The profiles and the state text in RViz, scripts/scene_markers (thesis 5.1.1, Figure 5.2).

@@ -103,7 +103,8 @@ class TestOperatorGui(unittest.TestCase):
 
     # ---- tests
     def test_00_widgets_exist(self) -> None:
-        """The window holds the panels of Figure 3.2 and every control of the brief."""
+        """The window holds the panels of Figure 3.2 and every control of the brief; the simulated
+        person's box is laid out only next to franka_sim."""
         self.pump()
         self.assertEqual(self.root.title(), WINDOW_TITLE)
         frames = set()
@@ -113,7 +114,8 @@ class TestOperatorGui(unittest.TestCase):
             stack.extend(w.winfo_children())
             if isinstance(w, ttk.LabelFrame):
                 frames.add(w.cget("text"))
-        self.assertEqual(frames, {"Tasks", "Task Assignment", "Gripper", "Robot state", "Human alerts"})
+        self.assertEqual(frames, {"Tasks", "Task Assignment", "Gripper", "Robot state", "Human alerts", "Simulated person"})
+        self.assertFalse(self.node.sim_panel.shown)  # no franka_sim here (test_gui_sim_person.py has one)
         p = self.panel
         self.assertEqual(set(p.task_buttons), {"L", "T"})
         self.assertEqual(set(p.assignment_buttons), {"HumV_RobH", "HumH_RobV"})

@@ -41,6 +41,15 @@ def test_gui_topics_in_the_contract(config, contract):
     assert contract[g["gripper_command_topic"]] == contract[g["gripper_feedback_topic"]] == "std_msgs/String"
 
 
+def test_sim_person_topics_in_the_contract(config, contract):
+    """The "Simulated person" box publishes PoseStamped targets and FaultInjection on the
+    contract's franka_sim topics and reads its ground truth."""
+    g = config["gui"]
+    assert contract[g["human_target_topic"]] == "geometry_msgs/PoseStamped"
+    assert contract[g["fault_injection_topic"]] == "hri_assembly_task/FaultInjection"
+    assert contract[g["ground_truth_topic"]] == "hri_assembly_task/SimGroundTruth"
+
+
 def test_scene_inputs_in_the_contract(config, contract):
     """scene_markers reads the contract's mocap (profiles and hand), ground-truth, F_ext and status
     topics, and publishes its four marker topics."""

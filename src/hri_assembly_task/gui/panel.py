@@ -1,7 +1,7 @@
 """The operator panel's Tk widgets (thesis 3.1, Figure 3.2), without ROS.
 
-Left: "Tasks", "Task Assignment", the task commands and, lower left, the gripper. Right: "Robot
-state" and "Human alerts". The panel shows a :class:`PanelModel` and hands what the operator asks
+Left: "Tasks", "Task Assignment", the task commands and, lower left, the gripper and (next to
+franka_sim only) the simulated person. Right: "Robot state" and "Human alerts". The panel shows a :class:`PanelModel` and hands what the operator asks
 for to two callables (``send_command`` for the controller, ``send_gripper`` for gripper_node);
 the caller feeds the model and calls :meth:`OperatorPanel.refresh` from Tk's own thread.
 """
@@ -18,6 +18,7 @@ from .model import (
     CMD_START, CMD_STOP, DONE, ERROR, SAFE_HOLD, AlertLine, CommandRefused, CommandRequest, Instant,
     PanelModel, mode_label, parse_t_percentage, selection_label,
 )
+from .sim_person import TILTS, TRANSLATIONS
 
 WINDOW_TITLE = "HRI assembly task - operator panel"
 
@@ -72,6 +73,8 @@ class OperatorPanel:
         root.rowconfigure(0, weight=1)
         left = ttk.Frame(outer)
         right = ttk.Frame(outer)
+        #: The left column, where more boxes (the simulated person's) go below the gripper, from row 4.
+        self.left_column = left
         left.grid(row=0, column=0, sticky="nsw", padx=(0, 8))
         right.grid(row=0, column=1, sticky="nsew")
         outer.columnconfigure(1, weight=1)
@@ -299,3 +302,63 @@ def _float_or(text: str, default: float) -> float:
         return parse_t_percentage(text)
     except TaskSpecError:
         return default
+
+
+SIM_PERSON_TITLE = "Simulated person"
+
+
+class SimPersonPanel:
+    """The "Simulated person" box in ``parent`` at ``row``: buttons that nudge the person's profile
+    (``send_nudge(name)``, names of sim_person.NUDGES) and one that hides it from motion capture
+    for occlusion_s (``send_occlude()``). Hidden until :meth:`show` (franka_sim only).
+
+    step_mm [mm], tilt_deg [deg], occlusion_s [s]: what the buttons say they do.
+    """
+
+    def __init__(self, parent: ttk.Frame, row: int, step_mm: float, tilt_deg: float, occlusion_s: float,
+                 send_nudge: Callable[[str], None], send_occlude: Callable[[], None]) -> None:
+        self.frame = ttk.LabelFrame(parent, text=SIM_PERSON_TITLE, padding=6)
+        self.frame.grid(row=row, column=0, sticky="ew", pady=(6, 0))
+        self.frame.grid_remove()
+        ttk.Label(self.frame, text=f"Move the person's profile {step_mm:g} mm along panda_link0's axes:").grid(
+            row=0, column=0, columnspan=6, sticky="w")
+        self.nudge_buttons: dict[str, ttk.Button] = {}
+        for col, name in enumerate(TRANSLATIONS):
+            self.nudge_buttons[name] = ttk.Button(self.frame, text=name, width=4, command=lambda n=name: send_nudge(n))
+            self.nudge_buttons[name].grid(row=1, column=col, padx=1, pady=2)
+        for col, (name, sign) in enumerate(TILTS.items()):
+            label = f"tilt {'+' if sign > 0 else '-'}{tilt_deg:g}\N{DEGREE SIGN}"
+            self.nudge_buttons[name] = ttk.Button(self.frame, text=label, command=lambda n=name: send_nudge(n))
+            self.nudge_buttons[name].grid(row=2, column=3 * col, columnspan=3, sticky="ew", padx=1, pady=2)
+        ttk.Label(self.frame, text="(tilts about the profile's own y axis)").grid(row=3, column=0, columnspan=6, sticky="w")
+        self.occlude_button = ttk.Button(self.frame, text=f"Occlude {occlusion_s:g} s", command=send_occlude)
+        self.occlude_button.grid(row=4, column=0, columnspan=3, sticky="ew", padx=1, pady=(4, 0))
+        self.result = ttk.Label(self.frame, text="", wraplength=330)
+        self.result.grid(row=5, column=0, columnspan=6, sticky="w", pady=(4, 0))
+
+    @property
+    def shown(self) -> bool:
+        """Whether the box is laid out (it may still wait for the window to map)."""
+        return bool(self.frame.grid_info())
+
+    def show(self, visible: bool) -> None:
+        """Lay the box out or take it away (its widgets keep their state)."""
+        if visible and not self.shown:
+            self.frame.grid()
+        elif not visible and self.shown:
+            self.frame.grid_remove()
+
+    def refresh(self, nudge_problem: str | None, occlude_available: bool) -> None:
+        """Enable the nudges unless ``nudge_problem`` says why not (shown under the buttons), and
+        Occlude when franka_sim takes fault injections."""
+        for b in self.nudge_buttons.values():
+            set_enabled(b, nudge_problem is None)
+        set_enabled(self.occlude_button, occlude_available)
+        if nudge_problem is not None:
+            self.result.configure(text=nudge_problem, foreground=LEVEL_COLOURS["warn"])
+        elif str(self.result.cget("foreground")) == LEVEL_COLOURS["warn"]:
+            self.result.configure(text="", foreground="")
+
+    def show_result(self, text: str) -> None:
+        """What the last button did."""
+        self.result.configure(text=text, foreground=LEVEL_COLOURS["info"])
