@@ -156,6 +156,20 @@ gripper:
 gripper_node:
   rate: 100.0                     # feedback polling [Hz]
 
+# The real 2F-85 on Modbus RTU (gripper_node ~driver:=robotiq_rtu, src/hri_assembly_task/robotiq_rtu.py).
+# Robotiq's "2F-85 & 2F-140 Instruction Manual", section 4: RS-485, 115200 baud 8N1, slave 9.
+robotiq_rtu:
+  port: /dev/ttyUSB0              # the USB / RS-485 adapter (gripper_node ~port)
+  baud: 115200                    # manual 4.1 (gripper_node ~baud)
+  slave_id: 9                     # the factory's Modbus address (gripper_node ~slave_id)
+  response_timeout_s: 0.1         # an answer is 11 bytes, 1 ms at 115200 baud; Robotiq's own Python driver waits 0.2 s [s]
+  poll_period_s: 0.02             # status read every 20 ms (50 Hz); the gripper faults (gFLT 0x09) after 1 s without traffic [s]
+  activation_timeout_s: 10.0      # the activation runs the fingers fully open and closed, a few seconds [s]
+  max_consecutive_errors: 3       # failed status reads in a row before the status reports the communication fault [-]
+  # Position counts of two measured openings (manual: 0x00 fully open, 0xFF fully closed; 85 mm
+  # stroke, Table 4.3). The nominal ends; measure a unit's own (pyRobotiqGripper's calibrate) if needed.
+  calibration: {open_count: 0, open_mm: 85.0, closed_count: 255, closed_mm: 0.0}
+
 evaluation:
   # The thesis' metrics (6.3, Table 6.1) and ours; see hri_assembly_task.metrics for the definitions.
   duration:
@@ -220,6 +234,15 @@ gui:
   status_timeout_s: 1.0         # [s]
   poll_period_s: 0.05           # [s] how often the Tk loop takes in ROS messages and rechecks the timeout
   max_alert_lines: 500          # [-] lines the "Human alerts" log keeps
+  # The "Simulated person" panel, shown only next to franka_sim (/franka_sim/human/target has a
+  # subscriber, or /use_sim_time is set): nudges of the person's profile from its ground truth.
+  human_target_topic: /franka_sim/human/target
+  ground_truth_topic: /franka_sim/ground_truth
+  fault_injection_topic: /franka_sim/fault_injection
+  sim_person_step_m: 0.01       # [m] a translation nudge along x, y or z of panda_link0
+  sim_person_tilt_deg: 5.0      # [deg] a tilt about the profile's own y axis
+  ground_truth_timeout_s: 1.0   # [s] nudges need a ground truth this fresh (wall clock; franka_sim sends 100 Hz)
+  occlusion_s: 1.0              # [s] "Occlude": the person's profile is not published this long (mocap_loss)
 
 scene_markers:
   # The profiles and the state text in RViz, scripts/scene_markers (thesis 5.1.1, Figure 5.2).
@@ -227,8 +250,10 @@ scene_markers:
   # parameter of the same name. Published: <markers_topic>/tracked, /ground_truth and /state.
   robot_profile_topic: /mocap_node/robot_profile/pose
   human_profile_topic: /mocap_node/human_profile/pose
+  human_hand_topic: /mocap_node/human_hand/pose
   ground_truth_topic: /franka_sim/ground_truth
   task_status_topic: /hri_assembly_task/task_status
+  f_ext_topic: /franka_state_controller/F_ext
   markers_topic: /hri_assembly_task/scene_markers
   profiles:
     robot_profile: {length: 0.33}     # [m] thesis 5.1.1
@@ -425,3 +450,11 @@ mocap:
     world_to_base: {position: [1.25, 0.78, -0.6], quaternion: [0.7071067811865476, -0.7071067811865476, 0.0, 0.0]}
     # The markers on the robot base to panda_link0 (the fingertip-on-marker calibration).
     base_to_link0: {position: [0.012, -0.004, -0.021], quaternion: [0.9999619230641713, 0.0, 0.0, 0.008726535498373935]}
+
+  hand_size: [0.09, 0.07, 0.10]       # [m] diameters of the hand's ellipsoid (franka_sim's: semi-axes 45, 35, 50 mm)
+  # The external force (F_ext: franka's O_F_ext_hat_K, the force on the end-effector, in panda_link0)
+  # as an arrow from panda_ee (tf), published on <markers_topic>/wrench.
+  wrench_scale: 0.02                  # [m/N] 10 N = 0.2 m, as the WrenchStamped display had it
+  wrench_min_force: 0.5               # [N] below this, no arrow (ours: it would be shorter than 1 cm)
+  wrench_shaft_diameter: 0.012        # [m]
+  wrench_head_diameter: 0.025         # [m]
