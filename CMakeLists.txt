@@ -38,10 +38,10 @@ catkin_package(
 )
 
 file(GLOB NODE_SCRIPTS RELATIVE ${PROJECT_SOURCE_DIR} scripts/*)
-# Plain install, not catkin_install_python: its devel-space relays (and their copies in the build
-# space, which lies inside the package as .ws/) would make `rosrun hri_assembly_task GUI.py`
-# ambiguous; the scripts run from the source tree with the venv's python3 first on PATH.
-install(PROGRAMS ${NODE_SCRIPTS}
+# The workspace `make setup` builds lies in the package, in build/: rosrun skips everything below
+# <package>/build/, so `rosrun hri_assembly_task GUI.py` finds the one script in scripts/, while
+# roslaunch takes the devel-space relay (env.sh points ROS_PACKAGE_PATH at the package itself).
+catkin_install_python(PROGRAMS ${NODE_SCRIPTS}
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

@@ -1,5 +1,5 @@
 # hri_assembly_task: one-command set-up, tests, the main job and benchmarks.
-#   make setup        Debian ROS 1 packages, .venv with pinned requirements, catkin workspace in .ws
+#   make setup        Debian ROS 1 packages, .venv with pinned requirements, catkin workspace in build/
 #   make test         set-up, then the core's pytest suite and the rostest integration tests
 #   make run          the main job
 #   make bench        benchmarks, printing their figures
@@ -9,7 +9,7 @@ SHELL := /bin/bash
 ROOT := $(abspath .)
 VENV := $(ROOT)/.venv
 PY := $(VENV)/bin/python
-WS := $(ROOT)/.ws
+WS := $(ROOT)/build
 STAMPS := $(ROOT)/.stamps
 WITH_ENV := source $(ROOT)/env.sh &&
 CATKIN_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.srv)
@@ -19,7 +19,7 @@ CATKIN_INPUTS := CMakeLists.txt package.xml setup.py $(wildcard msg/*.msg srv/*.
 help:
 	@echo "make setup | test | run | bench | experiments   (see README.md)"
 
-setup: apt $(STAMPS)/requirements $(STAMPS)/catkin
+setup: apt $(STAMPS)/requirements $(WS)/.built
 
 apt:
 	@tools/setup_apt.sh
@@ -31,9 +31,8 @@ $(STAMPS)/requirements: requirements.txt | $(PY)
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
 	@mkdir -p $(STAMPS) && touch $@
 
-$(STAMPS)/catkin: $(CATKIN_INPUTS) $(STAMPS)/requirements
-	@mkdir -p $(WS)/src
-	@ln -sfn ../.. $(WS)/src/hri_assembly_task
+$(WS)/.built: $(CATKIN_INPUTS) $(STAMPS)/requirements
+	@tools/link_workspace.sh
 	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
 	  || { tail -40 $(WS)/build.log; exit 1; }
 	@touch $@

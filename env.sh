@@ -1,17 +1,29 @@
 # Source this file from bash to use the project by hand:   source env.sh
 # It puts the project's venv (.venv) first on PATH and sources the catkin workspace that
-# `make setup` builds in .ws, so roslaunch, rostest and rosrun find hri_assembly_task.
+# `make setup` builds in build/, so roslaunch, rostest and rosrun find hri_assembly_task.
 #
 # ROS 1 has no authentication: anyone who reaches the master can command the robot. Unless you
 # have set ROS_MASTER_URI, ROS_HOSTNAME or ROS_IP yourself, everything stays on the loopback
 # interface. To spread the nodes over machines, set them before sourcing (README, "Several machines").
 _hri_root="$(cd "$(dirname "${BASH_SOURCE[0]:-$0}")" && pwd)"
-if [ ! -x "$_hri_root/.venv/bin/python" ] || [ ! -f "$_hri_root/.ws/devel/setup.bash" ]; then
+if [ ! -x "$_hri_root/.venv/bin/python" ] || [ ! -f "$_hri_root/build/devel/setup.bash" ]; then
   echo "env.sh: the environment is not built yet; run 'make setup' in $_hri_root" >&2
   return 1 2>/dev/null || exit 1
 fi
 # shellcheck disable=SC1091
-source "$_hri_root/.ws/devel/setup.bash"
+source "$_hri_root/build/devel/setup.bash"
+# The package is the source tree itself, not the workspace's link to it (build/src/...), so that
+# rosrun, which skips <package>/build/, finds each script once.
+_hri_rpp="$_hri_root"
+IFS=':' read -r -a _hri_parts <<< "${ROS_PACKAGE_PATH:-}"
+for _hri_p in "${_hri_parts[@]}"; do
+  case "$_hri_p" in
+    ""|"$_hri_root"|"$_hri_root/build/src") ;;
+    *) _hri_rpp="$_hri_rpp:$_hri_p" ;;
+  esac
+done
+export ROS_PACKAGE_PATH="$_hri_rpp"
+unset _hri_rpp _hri_parts _hri_p
 export VIRTUAL_ENV="$_hri_root/.venv"
 case ":$PATH:" in
   *":$VIRTUAL_ENV/bin:"*) ;;

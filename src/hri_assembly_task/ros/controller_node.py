@@ -76,6 +76,7 @@ class ControllerNode:
         rospy.Subscriber("/gripper_node/handshake", String, self._on_gripper_handshake, queue_size=20)
 
         self._cmd = JointState(name=self.arm_joints)
+        self._last_stamp: rospy.Time | None = None
         self._data = Data()
         self._status_lock = threading.Lock()
         self._last_status: tuple[Any, ...] | None = None
@@ -155,6 +156,12 @@ class ControllerNode:
     # ------------------------------------------------------------------ the 1 kHz sample
 
     def _on_state(self, msg: FrankaState) -> None:
+        if msg.header.stamp == self._last_stamp:
+            # franka_sim sends a sample again while it waits (docs/interfaces.md): answer it again,
+            # step once per stamp.
+            self._publish_command()
+            return
+        self._last_stamp = msg.header.stamp
         t0 = time.perf_counter()
         self._apply_mocap(self._sync_mocap(msg))
         sample = RobotSample(
@@ -167,11 +174,10 @@ class ControllerNode:
         cmd.header.stamp = msg.header.stamp
         if self.mode == "impedance":
             cmd.effort = out.tau.tolist()
-            self.pub_effort.publish(cmd)
         else:
             cmd.position = out.q_d.tolist()
             cmd.velocity = out.dq_d.tolist()
-            self.pub_position.publish(cmd)
+        self._publish_command()
         if self._keep_tick_times:
             self.tick_times.append(time.perf_counter() - t0)
         self._sample_count += 1
@@ -181,6 +187,9 @@ class ControllerNode:
             self.pub_gripper.publish(String(self.controller.gripper_outbox.popleft()))
         self._publish_status(on_change_only=True)
         self._publish_plan(msg.header.stamp)
+
+    def _publish_command(self) -> None:
+        (self.pub_effort if self.mode == "impedance" else self.pub_position).publish(self._cmd)
 
     def _publish_data(self, msg: FrankaState, sample: RobotSample, out: Any) -> None:
         d = self._data
