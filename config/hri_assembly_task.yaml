@@ -269,6 +269,13 @@ scene_markers:
   text_position: [0.0, 0.0, 0.95]     # [m] in panda_link0, above the robot
   text_height: 0.045                  # [m] of a capital letter
   text_width: 48                      # [-] characters per line of the alert
+  hand_size: [0.09, 0.07, 0.10]       # [m] diameters of the hand's ellipsoid (franka_sim's: semi-axes 45, 35, 50 mm)
+  # The external force (F_ext: franka's O_F_ext_hat_K, the force on the end-effector, in panda_link0)
+  # as an arrow from panda_ee (tf), published on <markers_topic>/wrench.
+  wrench_scale: 0.02                  # [m/N] 10 N = 0.2 m, as the WrenchStamped display had it
+  wrench_min_force: 0.5               # [N] below this, no arrow (ours: it would be shorter than 1 cm)
+  wrench_shaft_diameter: 0.012        # [m]
+  wrench_head_diameter: 0.025         # [m]
 
 # The safety layer (issue #7; hri_assembly_task.safety). ISO/TS 15066 and ISO 10218 figures as
 # in docs reference.md; everything marked "ours" is an assumption of this project, not a standard.
@@ -383,10 +390,7 @@ franka_sim:
     marker_base_size: [0.02, 0.04, 0.02]   # [m], x y z
     friction: 0.6                # aluminium on aluminium [-]
   gripper:
-    # Robotiq 2F-85, thesis Table 4.3 and 5.1.2: stroke 0-85 mm, 20-150 mm/s, 20-235 N.
-    width_range_mm: [0.0, 85.0]
-    speed_range_mm_s: [20.0, 150.0]
-    force_range_n: [20.0, 235.0]
+    # The command ranges are the 2F-85's (thesis Table 4.3), in hri_assembly_task.gripper.
     start_width_mm: 85.0         # open after activation
     servo_kp: 4000.0             # position servo on the opening [N/m] (MuJoCo, implicit)
     servo_kv: 60.0               # [Ns/m]
@@ -451,10 +455,3 @@ mocap:
     # The markers on the robot base to panda_link0 (the fingertip-on-marker calibration).
     base_to_link0: {position: [0.012, -0.004, -0.021], quaternion: [0.9999619230641713, 0.0, 0.0, 0.008726535498373935]}
 
-  hand_size: [0.09, 0.07, 0.10]       # [m] diameters of the hand's ellipsoid (franka_sim's: semi-axes 45, 35, 50 mm)
-  # The external force (F_ext: franka's O_F_ext_hat_K, the force on the end-effector, in panda_link0)
-  # as an arrow from panda_ee (tf), published on <markers_topic>/wrench.
-  wrench_scale: 0.02                  # [m/N] 10 N = 0.2 m, as the WrenchStamped display had it
-  wrench_min_force: 0.5               # [N] below this, no arrow (ours: it would be shorter than 1 cm)
-  wrench_shaft_diameter: 0.012        # [m]
-  wrench_head_diameter: 0.025         # [m]

@@ -10,6 +10,7 @@ object at the profile's width, and it fails when they close on nothing.
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import Any, Mapping
@@ -27,43 +28,61 @@ class GripperError(RuntimeError):
     """A refused gripper command or a driver fault."""
 
 
-def validate_go_to(width_mm: float, speed_mm_s: float, force_n: float) -> None:
-    """Raise GripperError unless the values are inside the 2F-85's ranges (Table 4.3)."""
-    for label, value, (lo, hi), unit in (
-        ("width", width_mm, WIDTH_RANGE_MM, "mm"),
-        ("speed", speed_mm_s, SPEED_RANGE_MM_S, "mm/s"),
-        ("force", force_n, FORCE_RANGE_N, "N"),
+class GripperCommandError(GripperError, ValueError):
+    """A go_to outside the 2F-85's ranges (or not a number); the message starts with the argument's name."""
+
+
+def validate_go_to(width_mm: float, speed_mm_s: float, force_n: float) -> tuple[float, float, float]:
+    """The go_to arguments as floats, or GripperCommandError unless inside the 2F-85's ranges (Table 4.3)."""
+    values = []
+    for name, value, (lo, hi), unit in (
+        ("width_mm", width_mm, WIDTH_RANGE_MM, "mm"),
+        ("speed_mm_s", speed_mm_s, SPEED_RANGE_MM_S, "mm/s"),
+        ("force_n", force_n, FORCE_RANGE_N, "N"),
     ):
         try:
             v = float(value)
         except (TypeError, ValueError):
-            raise GripperError(f"go_to {label} {value!r} is not a number") from None
-        if not lo <= v <= hi:
-            raise GripperError(f"go_to {label} {v:g} {unit} is outside the 2F-85's {lo:g}-{hi:g} {unit}")
+            raise GripperCommandError(f"{name}: {value!r} is not a number") from None
+        if not math.isfinite(v) or not lo <= v <= hi:
+            raise GripperCommandError(f"{name}: {value!r} is outside the 2F-85's {lo:g}-{hi:g} {unit}")
+        values.append(v)
+    return values[0], values[1], values[2]
 
 
-@dataclass(frozen=True)
+@dataclass
 class GripperState:
-    """What a driver reports: opening [mm], the active goal, and the Robotiq status bits."""
+    """What a driver reports (GripperStatus.msg): the opening [mm], the active go_to
+    (goal [mm], speed [mm/s], force [N]) and the Robotiq status bits."""
 
     width_mm: float
     goal_width_mm: float
-    moving: bool
-    object_detected: bool
+    speed_mm_s: float = 0.0
+    force_n: float = 0.0
     activated: bool = True
+    moving: bool = False
+    object_detected: bool = False
     fault: str = ""
 
 
 class GripperDriver(ABC):
-    """A Robotiq 2F-85 driver: the emulation in franka_sim, or the real one (robotiq_rtu.py)."""
+    """A Robotiq 2F-85 driver: the emulation in franka_sim (sim/robotiq.py), franka_sim's through ROS
+    (ros/gripper_node.py), or the real one (robotiq_rtu.py); gripper_node talks to any of them."""
 
     @abstractmethod
     def go_to(self, width_mm: float, speed_mm_s: float, force_n: float) -> None:
-        """Move the fingers to ``width_mm`` at ``speed_mm_s``, stopping on an object at ``force_n``."""
+        """Move the fingers to ``width_mm`` at ``speed_mm_s``, stopping on an object at ``force_n``.
+
+        Returns once the command is accepted; GripperCommandError when out of range, GripperError
+        when the gripper cannot take it (not activated, faulted, not answering).
+        """
 
     @abstractmethod
     def status(self) -> GripperState | None:
         """The latest status, or None if none has arrived yet."""
+
+    def activate(self) -> None:
+        """Activate the gripper (Robotiq rACT) if it needs it; idempotent. Nothing by default."""
 
     def close(self) -> None:
         """Release what the driver holds (a serial port, a thread); nothing by default."""

@@ -33,7 +33,7 @@ class TestSequence:
 
 
 def status(width, goal, moving=False, obj=False, fault=""):
-    return GripperState(width, goal, moving, obj, True, fault)
+    return GripperState(width, goal, moving=moving, object_detected=obj, fault=fault)
 
 
 class TestGripperProtocol:

@@ -7,7 +7,7 @@ import pinocchio as pin
 import pytest
 
 from hri_assembly_task.kinematics import KinematicsSolver
-from hri_assembly_task.sim.robotiq import GripperCommandError, GripperError
+from hri_assembly_task.gripper import GripperCommandError, GripperError
 from hri_assembly_task.sim.scene import ROBOT_PROFILE
 from hri_assembly_task.sim.simulation import Simulation
 

@@ -43,7 +43,7 @@ from hri_assembly_task.srv import GripperGoTo, GripperGoToResponse
 from ..config import load_config, package_path
 from ..sim.faults import FaultSpecError
 from ..sim.franka import Command, CommandKind, RobotMode
-from ..sim.robotiq import GripperError
+from ..gripper import GripperError
 from ..sim.simulation import Simulation
 from ..task import TaskSpecError, find_scenario
 from .clock import drop_clock_subscription

@@ -37,8 +37,8 @@ class SimGripperDriver(GripperDriver):
 
     def _on_status(self, msg: GripperStatus) -> None:
         with self._lock:
-            self._status = GripperState(msg.width_mm, msg.goal_width_mm, msg.moving, msg.object_detected,
-                                        msg.activated, msg.fault)
+            self._status = GripperState(msg.width_mm, msg.goal_width_mm, msg.speed_mm_s, msg.force_n,
+                                        msg.activated, msg.moving, msg.object_detected, msg.fault)
 
     def go_to(self, width_mm: float, speed_mm_s: float, force_n: float) -> None:
         try:

@@ -1,8 +1,8 @@
-"""The Robotiq 2F-85 driver interface and its emulation in franka_sim (thesis 5.1.2, Table 4.3).
+"""The Robotiq 2F-85 emulated in franka_sim (thesis 5.1.2, Table 4.3).
 
-``GripperDriver`` is what gripper_node talks to: ``go_to(width_mm, speed_mm_s, force_n)`` and
-``status()``, the thesis' driver calls. A real driver (Modbus RTU over the serial port) implements
-the same class; ``SimRobotiq2F85`` implements it on the MuJoCo scene.
+``SimRobotiq2F85`` implements hri_assembly_task.gripper.GripperDriver, the thesis' driver calls
+``go_to(width_mm, speed_mm_s, force_n)`` and ``status()``, on the MuJoCo scene, as the real driver
+(robotiq_rtu.py) does over the serial port.
 
 The emulated firmware behaves like the 2F-85's: on go_to the fingers move toward the requested
 opening at the requested speed, with the force limited to the requested force. When both pads
@@ -14,94 +14,14 @@ the pads, the fingers go on to the requested opening.
 from __future__ import annotations
 
 import threading
-from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import replace
 from typing import Any, Mapping
 
 import mujoco
 import numpy as np
 
+from ..gripper import GripperDriver, GripperError, GripperState, validate_go_to
 from .scene import Scene
-
-
-class GripperError(Exception):
-    """A gripper failure or a refused command."""
-
-
-class GripperCommandError(GripperError, ValueError):
-    """A go_to outside the 2F-85's ranges (or not a number); the message names the argument."""
-
-
-@dataclass
-class GripperState:
-    """What the driver reports: opening, the active go_to, and flags (GripperStatus.msg)."""
-
-    width_mm: float = 0.0
-    goal_width_mm: float = 0.0
-    speed_mm_s: float = 0.0
-    force_n: float = 0.0
-    activated: bool = False
-    moving: bool = False
-    object_detected: bool = False
-    fault: str = ""
-
-
-@dataclass(frozen=True)
-class GripperLimits:
-    """The 2F-85's command ranges (thesis Table 4.3): [mm], [mm/s], [N]."""
-
-    width_mm: tuple[float, float] = (0.0, 85.0)
-    speed_mm_s: tuple[float, float] = (20.0, 150.0)
-    force_n: tuple[float, float] = (20.0, 235.0)
-
-    @classmethod
-    def from_config(cls, grip: Mapping[str, Any]) -> "GripperLimits":
-        def pair(key: str, default: tuple[float, float]) -> tuple[float, float]:
-            v = grip.get(key, default)
-            return float(v[0]), float(v[1])
-
-        return cls(pair("width_range_mm", cls.width_mm), pair("speed_range_mm_s", cls.speed_mm_s),
-                   pair("force_range_n", cls.force_n))
-
-
-class GripperDriver(ABC):
-    """The interface of a Robotiq 2F-85 driver, real or emulated (thesis 5.1.2)."""
-
-    def __init__(self, limits: GripperLimits) -> None:
-        self.limits = limits
-
-    def check_go_to(self, width_mm: float, speed_mm_s: float, force_n: float) -> tuple[float, float, float]:
-        """The arguments as floats, or GripperCommandError naming the first one out of range."""
-        values = []
-        for name, value, (lo, hi), unit in (
-            ("width_mm", width_mm, self.limits.width_mm, "mm"),
-            ("speed_mm_s", speed_mm_s, self.limits.speed_mm_s, "mm/s"),
-            ("force_n", force_n, self.limits.force_n, "N"),
-        ):
-            try:
-                v = float(value)
-            except (TypeError, ValueError):
-                raise GripperCommandError(f"{name}: {value!r} is not a number") from None
-            if not np.isfinite(v) or not lo <= v <= hi:
-                raise GripperCommandError(f"{name}: {value!r} is outside the 2F-85's {lo:g}-{hi:g} {unit}")
-            values.append(v)
-        return values[0], values[1], values[2]
-
-    @abstractmethod
-    def activate(self) -> None:
-        """Activate the gripper (Robotiq rACT); idempotent."""
-
-    @abstractmethod
-    def go_to(self, width_mm: float, speed_mm_s: float = 100.0, force_n: float = 100.0) -> None:
-        """Start moving to an opening [mm] at a speed [mm/s] with a force limit [N].
-
-        Returns once the command is accepted; raises GripperCommandError when out of range and
-        GripperError when the gripper cannot take it (not activated, faulted).
-        """
-
-    @abstractmethod
-    def status(self) -> GripperState:
-        """The latest status."""
 
 
 class SimRobotiq2F85(GripperDriver):
@@ -112,7 +32,6 @@ class SimRobotiq2F85(GripperDriver):
     """
 
     def __init__(self, scene: Scene, grip: Mapping[str, Any], dt: float) -> None:
-        super().__init__(GripperLimits.from_config(grip))
         self.scene = scene
         self.dt = dt
         self.kp = float(grip.get("servo_kp", 4000.0))
@@ -139,7 +58,7 @@ class SimRobotiq2F85(GripperDriver):
             self._state.activated = True
 
     def go_to(self, width_mm: float, speed_mm_s: float = 100.0, force_n: float = 100.0) -> None:
-        w, v, f = self.check_go_to(width_mm, speed_mm_s, force_n)
+        w, v, f = validate_go_to(width_mm, speed_mm_s, force_n)
         with self._lock:
             if not self._state.activated:
                 raise GripperError("the gripper is not activated")
@@ -150,8 +69,7 @@ class SimRobotiq2F85(GripperDriver):
     def status(self) -> GripperState:
         with self._lock:
             s = self._state
-            return GripperState(s.width_mm, s.goal_width_mm, s.speed_mm_s, s.force_n, s.activated, s.moving,
-                                s.object_detected, s.fault)
+            return replace(s)
 
     # ------------------------------------------------------------------ faults (fault injection)
 

@@ -29,6 +29,7 @@ import mujoco
 import numpy as np
 
 from ..config import load_config, package_path
+from ..gripper import FORCE_RANGE_N
 from ..task import Scenario
 from .transforms import Pose
 
@@ -214,7 +215,7 @@ class Scene:
         t.wrap_joint(right, 1.0)
         kp = float(grip.get("servo_kp", 4000.0))
         kv = float(grip.get("servo_kv", 60.0))
-        fmax = float(_vec(grip, "force_range_n", 2, "franka_sim.gripper")[1])
+        fmax = FORCE_RANGE_N[1]  # the servo can exert the 2F-85's largest grip (Table 4.3)
         a = spec.add_actuator(name="robotiq_servo", target="robotiq_width", trntype=mujoco.mjtTrn.mjTRN_TENDON)
         a.set_to_position(kp=kp, kv=kv)
         a.forcelimited = True
