@@ -33,8 +33,11 @@ $(STAMPS)/requirements: requirements.txt | $(PY)
 
 $(WS)/.built: $(CATKIN_INPUTS) $(STAMPS)/requirements
 	@tools/link_workspace.sh
-	cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
+	cd $(WS) && catkin_make --source .src --build .build -DPYTHON_EXECUTABLE=$(PY) -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
 	  || { tail -40 $(WS)/build.log; exit 1; }
+	@# The workspace's source space is the source tree itself (ROS_PACKAGE_PATH, catkin_find), not
+	@# the linked view it was built from, so each launch, test and script is found once.
+	@printf '%s' "$(ROOT)" > $(WS)/devel/.catkin
 	@touch $@
 
 test: setup

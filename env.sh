@@ -12,18 +12,6 @@ if [ ! -x "$_hri_root/.venv/bin/python" ] || [ ! -f "$_hri_root/build/devel/setu
 fi
 # shellcheck disable=SC1091
 source "$_hri_root/build/devel/setup.bash"
-# The package is the source tree itself, not the workspace's link to it (build/src/...), so that
-# rosrun, which skips <package>/build/, finds each script once.
-_hri_rpp="$_hri_root"
-IFS=':' read -r -a _hri_parts <<< "${ROS_PACKAGE_PATH:-}"
-for _hri_p in "${_hri_parts[@]}"; do
-  case "$_hri_p" in
-    ""|"$_hri_root"|"$_hri_root/build/src") ;;
-    *) _hri_rpp="$_hri_rpp:$_hri_p" ;;
-  esac
-done
-export ROS_PACKAGE_PATH="$_hri_rpp"
-unset _hri_rpp _hri_parts _hri_p
 export VIRTUAL_ENV="$_hri_root/.venv"
 case ":$PATH:" in
   *":$VIRTUAL_ENV/bin:"*) ;;

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Make build/src/hri_assembly_task, the catkin workspace's view of the package: a directory of
+# Make build/.src/hri_assembly_task, the catkin workspace's view of the package: a directory of
 # links to the package's top-level entries (not one link to the package itself, which would make
-# a loop through build/ that roslaunch's search would walk forever).
+# a loop through build/ that roslaunch's search would walk forever). Its name starts with a dot so
+# that roslaunch and rostest, which skip such folders, find each launch and test file once.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-pkg="$root/build/src/hri_assembly_task"
+pkg="$root/build/.src/hri_assembly_task"
 mkdir -p "$pkg"
 # Drop links to entries that no longer exist.
 find "$pkg" -maxdepth 1 -type l ! -exec test -e {} \; -delete
