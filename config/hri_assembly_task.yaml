@@ -420,11 +420,12 @@ franka_sim:
     tremor_rms_m: 1.6e-4         # per axis, of the hand [m]
     tremor_components: 4         # [-]
     # Slow drift below 2 Hz, bounded by construction: |d| <= amplitude and |dd/dt| <=
-    # 2 pi f_max amplitude (here 1.9 mm/s), slow enough for a tracking robot's joints to stay
-    # under the 0.005 rad/s the thesis' duration metric uses.
-    drift_band_hz: [0.02, 0.15]
-    drift_amplitude_m: 0.002     # per axis [m]
-    drift_amplitude_deg: 0.5     # about each axis [deg]
+    # 2 pi f_max amplitude (here 0.5 mm/s and 0.06 deg/s), slow enough for a tracking robot's
+    # joints to stay under the 0.005 rad/s the thesis' duration metric uses (a person holding a
+    # part still for the screwing; "a few mm over seconds" at most).
+    drift_band_hz: [0.01, 0.05]
+    drift_amplitude_m: 0.0015    # per axis [m]
+    drift_amplitude_deg: 0.2     # about each axis [deg]
     drift_components: 3          # [-]
     # Carrying the profile to a new pose (/franka_sim/human/target, human_rest -> presentation):
     # minimum-jerk at these mean speeds.

@@ -189,7 +189,11 @@ class ControllerNode:
         self._publish_plan(msg.header.stamp)
 
     def _publish_command(self) -> None:
-        (self.pub_effort if self.mode == "impedance" else self.pub_position).publish(self._cmd)
+        try:
+            (self.pub_effort if self.mode == "impedance" else self.pub_position).publish(self._cmd)
+        except rospy.ROSException:
+            if not rospy.is_shutdown():
+                raise
 
     def _publish_data(self, msg: FrankaState, sample: RobotSample, out: Any) -> None:
         d = self._data
@@ -242,7 +246,10 @@ class ControllerNode:
     def _status_loop(self) -> None:
         """Status at 10 Hz of wall time, so the GUI sees the controller alive even with the clock stopped."""
         while not rospy.is_shutdown():
-            self._publish_status(on_change_only=False)
+            try:
+                self._publish_status(on_change_only=False)
+            except rospy.ROSException:  # the node is shutting down: its topics are closed
+                return
             time.sleep(0.1)
 
     def shutdown(self) -> None:
