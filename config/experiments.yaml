@@ -149,15 +149,15 @@ experiments:
     robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
     human_profile: {position: [0.55, 0.13, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, -0.7071067811865476]}
     seed: 204
-  - name: v_L_front_left           # a left-handed operator: x_h = +y (the free end on their right)
+  - name: v_L_front_left           # a left-handed operator: x_h = +y (the free end on their right); the robot's profile on the left, clear of the person's
     task: L
     t_percentage: 0
     assignment: HumH_RobV
     hand: left
     table_side: front
     robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
-    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
-    human_profile: {position: [0.55, -0.05, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, 0.7071067811865476]}
+    robot_profile: {position: [0.45, 0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.55, -0.10, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, 0.7071067811865476]}
     seed: 205
   - name: v_T50_front_left
     task: T
@@ -166,8 +166,8 @@ experiments:
     hand: left
     table_side: front
     robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
-    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
-    human_profile: {position: [0.55, -0.05, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, 0.7071067811865476]}
+    robot_profile: {position: [0.45, 0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.55, -0.10, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, 0.7071067811865476]}
     seed: 206
   - name: v_L_side_right           # person at -y facing +y; x_h = -x (their left)
     task: L

@@ -57,6 +57,7 @@ subtasks:
   approach_offset: 0.20         # [m] APPROACH pose above the grasp point along z_world (Algorithm 1)
   pre_grasp_depth: 0.20         # [m] PRE-GRASP: down along z_world (Algorithm 4)
   lift_height: 0.15             # [m] LIFT: up along z_world (Algorithm 5)
+  lift_height_vertical: 0.25    # [m] ... when the robot holds the vertical profile: clearance to turn it upright (ours)
   retreat_distance: 0.10        # [m] after ASSEMBLY, back along -z_ee once the gripper opened (issue #4; not in the thesis)
   max_profile_tilt_deg: 20.0    # [deg] the robot's profile must lie on the table, z_r within this of vertical (ours)
 

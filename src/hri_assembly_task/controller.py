@@ -159,6 +159,8 @@ class Controller:
         self.human_filtered: tuple[float, pin.SE3] | None = None
         self._human_version = 0
         self._retargeted_version = 0
+        self.human_frames = 0                # frames of the person's profile taken so far
+        self.retargeted_frame = 0            # the frame the active alignment target was made from
         self._last_retarget_pose: pin.SE3 | None = None
         self._depth = 0.0
         self._retargeted_depth = 0.0
@@ -200,6 +202,7 @@ class Controller:
         if body == "human_profile":
             self.human_filtered = (stamp, self.human_filter.update(pose, stamp))
             self._human_version += 1
+            self.human_frames = self._human_version
 
     # ================================================================== outputs
 
@@ -544,10 +547,10 @@ class Controller:
             self._enter(next_state(self.spec, State.GRASP))
 
     def _lift(self) -> None:
-        # Algorithm 5: up 0.15 m.
+        # Algorithm 5: up 0.15 m (more before a REORIENTATION).
         if not self._segment_planned:
-            ee = self._planned_ee()
-            self._plan_segment("lift", lambda: self.executor.lift_pose(ee), posture=False, cartesian=True)
+            ee, spec = self._planned_ee(), self.spec
+            self._plan_segment("lift", lambda: self.executor.lift_pose(ee, spec), posture=False, cartesian=True)
         elif self._segment_finished():
             assert self.spec is not None
             self._enter(next_state(self.spec, State.LIFT))
@@ -716,6 +719,7 @@ class Controller:
             self._last_retarget_pose = human
             self.target_pose = target
             self.segment_events += 1
+            self.retargeted_frame = version
 
         self._submit("retargeting", job, done)
 

@@ -119,6 +119,7 @@ class SubtaskParams:
     approach_offset: float = 0.20
     pre_grasp_depth: float = 0.20
     lift_height: float = 0.15
+    lift_height_vertical: float = 0.25
     retreat_distance: float = 0.10
     max_profile_tilt_deg: float = 20.0
     c_s: float = 0.07
@@ -203,10 +204,13 @@ class SubtaskExecutor:
         T = _check_pose(ee_current, "ee_current")
         return pin.SE3(T.rotation.copy(), T.translation - self.params.pre_grasp_depth * _Z)
 
-    def lift_pose(self, ee_current: pin.SE3) -> pin.SE3:
-        """Up by ``lift_height`` [m] along z_world, same orientation (Algorithm 5)."""
+    def lift_pose(self, ee_current: pin.SE3, spec: TaskSpec | None = None) -> pin.SE3:
+        """Up along z_world, same orientation (Algorithm 5): by ``lift_height`` [m], or by
+        ``lift_height_vertical`` when the robot holds the vertical profile (``spec``), which then
+        turns the 330 mm profile upright and needs the clearance above the table (ours)."""
         T = _check_pose(ee_current, "ee_current")
-        return pin.SE3(T.rotation.copy(), T.translation + self.params.lift_height * _Z)
+        h = self.params.lift_height_vertical if spec is not None and spec.robot_holds_vertical else self.params.lift_height
+        return pin.SE3(T.rotation.copy(), T.translation + h * _Z)
 
     def retreat_poses(self, ee_current: pin.SE3) -> list[pin.SE3]:
         """Where to back away to once the gripper opened, best first, each ``retreat_distance`` [m]

@@ -11,6 +11,7 @@ node waits until it has received as many before it steps the controller, so a ru
 
 from __future__ import annotations
 
+import json
 import threading
 import time
 from typing import Any
@@ -83,8 +84,14 @@ class ControllerNode:
         self._last_segment = -1
         self._last_path_wall = 0.0
         self._sample_count = 0
-        self.tick_times: list[float] = []
-        self._keep_tick_times = bool(rospy.get_param("~record_tick_times", False))
+        # Figures for `make bench`, written to ~stats_file at shutdown when it is set.
+        self._stats_file = str(rospy.get_param("~stats_file", ""))
+        self._tick_times: list[float] = []
+        self._tick_walls: list[float] = []
+        self._tick_stamps: list[float] = []
+        self._frame_arrival: dict[int, float] = {}
+        self._retarget_latency: list[float] = []
+        self._last_retargeted = 0
 
         rospy.Subscriber("/franka_state_controller/franka_states", FrankaState, self._on_state,
                          queue_size=10, tcp_nodelay=True)
@@ -106,7 +113,7 @@ class ControllerNode:
 
     def _on_mocap(self, msg: PoseStamped, body: str) -> None:
         with self._mocap_cv:
-            self._mocap_queue.append((msg.header.stamp.to_sec(), body, msg))
+            self._mocap_queue.append((msg.header.stamp.to_sec(), body, msg, time.perf_counter()))
             self._mocap_counts[body] += 1
             self._mocap_cv.notify_all()
 
@@ -124,7 +131,7 @@ class ControllerNode:
                                  "frames are ignored until it is published", self.mocap_frame, self.base_frame)
         return self.base_T_mocap
 
-    def _sync_mocap(self, msg: FrankaState) -> list[tuple[float, str, Any]]:
+    def _sync_mocap(self, msg: FrankaState) -> list[tuple[float, str, Any, float]]:
         """The frames to apply before this sample; in lockstep, waits for every frame the simulator sent."""
         expected = dict(zip(msg.mocap_bodies, msg.mocap_frames)) if self.lockstep else {}
         deadline = time.monotonic() + self.sync_timeout
@@ -139,19 +146,21 @@ class ControllerNode:
         frames.sort(key=lambda f: (f[0], f[1]))
         return frames
 
-    def _apply_mocap(self, frames: list[tuple[float, str, Any]]) -> None:
+    def _apply_mocap(self, frames: list[tuple[float, str, Any, float]]) -> None:
         if not frames:
             return
         base_T_mocap = self._calibration()
         if base_T_mocap is None:
             return
-        for stamp, body, msg in frames:
+        for stamp, body, msg, arrival in frames:
             try:
                 pose = pose_to_se3(msg.pose)
             except MessageError as e:
                 rospy.logwarn_throttle(1.0, "controller_node: %s frame rejected: %s", body, e)
                 continue
             self.controller.on_mocap(body, base_T_mocap * pose, stamp)
+            if self._stats_file and body == "human_profile":
+                self._frame_arrival[self.controller.human_frames] = arrival
 
     # ------------------------------------------------------------------ the 1 kHz sample
 
@@ -178,8 +187,8 @@ class ControllerNode:
             cmd.position = out.q_d.tolist()
             cmd.velocity = out.dq_d.tolist()
         self._publish_command()
-        if self._keep_tick_times:
-            self.tick_times.append(time.perf_counter() - t0)
+        if self._stats_file:
+            self._record_stats(t0, sample.stamp)
         self._sample_count += 1
         if self._sample_count % self.data_every == 0:
             self._publish_data(msg, sample, out)
@@ -252,12 +261,40 @@ class ControllerNode:
                 return
             time.sleep(0.1)
 
+    def _record_stats(self, t0: float, stamp: float) -> None:
+        now = time.perf_counter()
+        self._tick_times.append(now - t0)
+        self._tick_walls.append(now)
+        self._tick_stamps.append(stamp)
+        frame = self.controller.retargeted_frame
+        if frame != self._last_retargeted:
+            self._last_retargeted = frame
+            arrival = self._frame_arrival.pop(frame, None)
+            if arrival is not None:
+                self._retarget_latency.append(now - arrival)
+            self._frame_arrival = {k: v for k, v in self._frame_arrival.items() if k > frame}
+
+    def stats(self) -> dict[str, float]:
+        """The compute per tick [us], the real-time factor, and the retarget latency [ms]: from a
+        motion-capture frame's arrival to the trajectory retargeted from it being active."""
+        us = np.array(self._tick_times) * 1e6
+        lat = np.array(self._retarget_latency) * 1e3
+        wall = self._tick_walls[-1] - self._tick_walls[0] if len(self._tick_walls) > 1 else float("nan")
+        sim = self._tick_stamps[-1] - self._tick_stamps[0] if len(self._tick_stamps) > 1 else float("nan")
+        out = {"ticks": float(len(us)), "wall_s": wall, "sim_s": sim, "rtf": sim / wall if wall > 0 else float("nan"),
+               "retargets": float(len(lat))}
+        if len(us):
+            out.update(tick_p50_us=float(np.percentile(us, 50)), tick_p99_us=float(np.percentile(us, 99)))
+        if len(lat):
+            out.update(retarget_latency_p50_ms=float(np.percentile(lat, 50)),
+                       retarget_latency_p95_ms=float(np.percentile(lat, 95)), retarget_latency_max_ms=float(lat.max()))
+        return out
+
     def shutdown(self) -> None:
         self.controller.planner.shutdown()
-        if self._keep_tick_times and self.tick_times:
-            us = np.array(self.tick_times) * 1e6
-            rospy.loginfo("controller_node: tick compute p50 %.0f us, p99 %.0f us over %d ticks",
-                          np.percentile(us, 50), np.percentile(us, 99), len(us))
+        if self._stats_file:
+            with open(self._stats_file, "w", encoding="utf-8") as f:
+                json.dump(self.stats(), f, indent=2)
 
 
 def main() -> None:
