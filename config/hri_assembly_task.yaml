@@ -128,7 +128,7 @@ controller:
     standoff: 0.04                # the robot's profile first stops this far from the person's face, along its normal [m]
     standoff_tolerance: 0.003     # ... reached when the end-effector is this close to that pose [m]
     insertion_speed: 0.02         # then closes the gap at this speed [m/s] (well under ISO 10218-1's 0.25 m/s)
-    preload: 0.0005               # ... to at most this past zero gap, a light press for the screwing [m]
+    preload: 0.0                  # ... to at most this past zero gap [m] (0: Eq. 5.3 exactly, the profiles just touching)
     contact_force: 5.0            # ... or until the external force along the face normal exceeds this [N] ...
     contact_debounce: 0.02        # ... for this long [s]
   grasp_check:                    # the held profile as motion capture sees it must be this close to the planned grasp
