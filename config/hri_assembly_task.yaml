@@ -85,6 +85,14 @@ trajectory:
     path_tolerance_angle: 1.0e-3  # [rad] ... or farther off the slerp (ours; the IK's 1e-3 rad)
     max_retries: 4                # [-] slow-downs tried when a joint limit is exceeded
     retry_margin: 0.9             # [-] each slow-down aims 10 % under the limit that was exceeded
+  # Slowing a running segment down along its path (speed and separation monitoring, issue #7;
+  # JointTrajectory.set_speed_scale): while the time scale s changes, every joint's acceleration
+  # p'' s^2 + p' s' stays within acceleration_fraction of Table 4.1's ddq_max (a stop along the path
+  # brakes with it, like JointTrajectory.stop), and the scale's part of the jerk, |p'| s'', within
+  # jerk_fraction of dddq_max (the segments' own jerk is jerk_scale = 0.05 of it).
+  speed_scaling:
+    acceleration_fraction: 0.95   # [-] 5 % for the bounds changing within a sample (ours)
+    jerk_fraction: 0.5            # [-] (ours)
 
 # Filter on the tracked human-held profile (tracking.PoseFilter). Tremor 6-12 Hz, 50-200 um RMS;
 # OptiTrack jitter ~0.05 mm (docs: reference.md). A Butterworth (zeta = 1/sqrt(2)) at 2.2 Hz
@@ -302,7 +310,7 @@ safety:
     human_speed: 1.6              # v_h [m/s], ISO/TS 15066 (from ISO 13855)
     reaction_time: 0.03           # T_r [s]: OptiTrack latency ~5 ms + a 4 ms frame + ROS ~2 ms + a 1 ms tick, x2.5 (ours)
     stop_latency: 0.01            # t_0 [s]: the stop starts at the next tick, Ruckig's jerk ramp ddq/dddq = 2 ms (ours)
-    stop_acceleration_scale: 0.8  # [-] braking time estimated at 80 % of Table 4.1's ddq_max (JointTrajectory.stop brakes at 100 %; ours)
+    stop_acceleration_scale: 0.6  # [-] braking time estimated at 60 % of Table 4.1's ddq_max: JointTrajectory.stop brakes at 100 %, a slow-down along the path at trajectory.speed_scaling's 95 % less the segment's own acceleration (acceleration_scale 0.3; ours)
     intrusion_distance: 0.0       # C [m]: the hand's extent beyond the tracked marker is the sphere below (ours)
     human_uncertainty: 0.005      # Z_d [m]: OptiTrack 0.2 mm on a tool tip plus the marker's place on the hand (ours)
     robot_uncertainty: 0.01       # Z_r [m]: the impedance loop's tracking error, 8.3 mm at most (README, closed loop)
@@ -317,7 +325,7 @@ safety:
     debounce_time: 0.004          # [s] ... the filtered force must stay over the threshold this long to trip (ours)
     release_time: 0.5             # [s] ... and under release_force this long to clear (ours)
     back_off_distance: 0.02       # [m] back off along the approach when tripped (ours)
-    wrench_is_force_on_robot: true  # the sign of O_F_ext_hat_K: true = the force the environment applies to the robot
+    wrench_is_force_on_robot: false # the sign of O_F_ext_hat_K: franka's (and franka_sim's) is the wrench the robot exerts on its surroundings (a push along +z reads -z)
     contact_speed: 0.02           # [m/s] guarded approach: speed at contact, ~10x under ISO/TS 15066's bound for 40 N (0.19 m/s)
     approach_deceleration: 0.25   # [m/s^2] guarded approach: braking toward the contact speed (ours)
     hand_stiffness: 75000.0       # k [N/m]: ISO/TS 15066 Table A.2, hands and fingers (75 N/mm)

@@ -132,9 +132,17 @@ class SampledSegment:
         return (len(self.q) - 1) * self.dt
 
     def at_time(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The sample nearest t [s] (segments are stepped on their own samples), clamped to the end."""
-        k = min(max(int(round(t / self.dt)), 0), len(self.q) - 1)
-        return self.q[k], self.dq[k], self.ddq[k]
+        """The state at t [s], clamped to the segment: the sample itself at a multiple of dt (the
+        segment is stepped on its own samples), else linear between the two neighbouring samples
+        (a time-scaled segment, :class:`SpeedScale`)."""
+        x = min(max(t / self.dt, 0.0), float(len(self.q) - 1))
+        k = int(round(x))
+        if abs(x - k) < 1e-9:
+            return self.q[k], self.dq[k], self.ddq[k]
+        k = int(math.floor(x))
+        f = x - k
+        return ((1.0 - f) * self.q[k] + f * self.q[k + 1], (1.0 - f) * self.dq[k] + f * self.dq[k + 1],
+                (1.0 - f) * self.ddq[k] + f * self.ddq[k + 1])
 
 
 def _line_poses(start: pin.SE3, dp: np.ndarray, rot: np.ndarray, S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -312,6 +320,132 @@ def _polish(kinematics: KinematicsSolver, model: pin.Model, data: pin.Data, fid:
     raise TrajectoryError("the straight segment does not end on the goal: the goal pose is not reached exactly")
 
 
+@dataclass(frozen=True)
+class SpeedScaleLimits:
+    """How fast a segment's time scale may change (config ``trajectory.speed_scaling``).
+
+    acceleration_fraction: of Table 4.1's ddq_max, the bound on every joint's whole acceleration
+    while the scale changes (a stop along the path brakes with it); jerk_fraction: of dddq_max, the
+    bound on the scale change's own part of the joint jerk, |p'_i| s'' (the segments' own jerk is
+    ``jerk_scale`` of it, so the sum stays inside Table 4.1).
+    """
+
+    acceleration_fraction: float = 1.0
+    jerk_fraction: float = 0.5
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            v = float(getattr(self, f.name))
+            if not (math.isfinite(v) and 0.0 < v <= 1.0):
+                raise TrajectoryError(f"speed_scaling.{f.name}: {getattr(self, f.name)!r} is not in (0, 1]")
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any]) -> "SpeedScaleLimits":
+        """From ``trajectory.speed_scaling`` (every key optional)."""
+        section = dict(cfg.get("trajectory", {}).get("speed_scaling", {}))
+        unknown = set(section) - {f.name for f in fields(cls)}
+        if unknown:
+            raise TrajectoryError(f"trajectory.speed_scaling: unknown keys {sorted(unknown)}")
+        return cls(**{k: float(v) for k, v in section.items()})
+
+
+class SpeedScale:
+    """The time scale s in [0, 1] of a running segment (speed and separation monitoring slows the
+    robot down along its planned path, to a stop).
+
+    The segment's own time tau advances by s dt per sample, so with p(tau) the segment at its
+    planned speed the desired state is
+
+        q = p(tau),   dq = p'(tau) s,   ddq = p''(tau) s^2 + p'(tau) s'
+
+    and the path never changes. s follows its target on a jerk-limited 1-DoF Ruckig profile,
+    recalculated every sample from (s, s', s'') (Ruckig's on-line use), under
+
+        |s'|  <= min_i (A_i - |p''_i| s^2) / |p'_i|,   A_i = acceleration_fraction ddq_max_i
+        |s''| <= min_i J_i / |p'_i|,                   J_i = jerk_fraction dddq_max_i
+
+    over the joints that move, so every joint's acceleration stays within A_i and the scale adds at
+    most J_i to its jerk (the segments' own jerk is ``jerk_scale`` of dddq_max: the sum stays within
+    Table 4.1). q, dq and ddq stay continuous. s'' reaches its bound in ``ramp_time``.
+
+    Args:
+        ddq_max, dddq_max: Table 4.1's acceleration [rad/s^2] and jerk [rad/s^3] limits.
+        limits: SpeedScaleLimits.
+        dt: control period [s].
+    """
+
+    _EPS_V = 1e-9   # [rad/s] a joint slower than this at the planned speed bounds nothing
+    ramp_time = 0.002  # [s] s'' from 0 to its bound (the jerk of s; it only shapes the joints' snap)
+    # Caps on the bounds [1/s, 1/s^2] where the segment barely moves (its ends): there they would
+    # grow without bound and leave Ruckig's numerics; the scale then changes from 0 to 1 in 20 ms.
+    max_rate, max_acceleration = 50.0, 20000.0
+
+    def __init__(self, ddq_max: np.ndarray, dddq_max: np.ndarray, limits: SpeedScaleLimits, dt: float) -> None:
+        self._acc = np.asarray(ddq_max, dtype=float) * limits.acceleration_fraction
+        self._jerk = np.asarray(dddq_max, dtype=float) * limits.jerk_fraction
+        self.dt = float(dt)
+        self.target = 1.0
+        self.value = 1.0
+        self.rate = 0.0
+        self.acceleration = 0.0
+        self._otg = ruckig.Ruckig(1, self.dt)
+        self._inp = ruckig.InputParameter(1)
+        self._out = ruckig.OutputParameter(1)
+
+    @property
+    def steady(self) -> bool:
+        """At full speed and staying there (the segment is then stepped on its own samples)."""
+        return self.value == 1.0 and self.target == 1.0 and self.rate == 0.0 and self.acceleration == 0.0
+
+    def set_target(self, target: float) -> None:
+        """The scale to move to, in [0, 1] [-]."""
+        v = float(target)
+        if not (math.isfinite(v) and 0.0 <= v <= 1.0):
+            raise TrajectoryError(f"speed scale: {target!r} is not in [0, 1]")
+        self.target = v
+
+    def reset(self, value: float) -> None:
+        """Start a segment at scale ``value``, not changing."""
+        self.value, self.rate, self.acceleration = float(value), 0.0, 0.0
+
+    def advance(self, v_nom: np.ndarray, a_nom: np.ndarray) -> float:
+        """One sample, from the segment's planned velocity p' [rad/s] and acceleration p''
+        [rad/s^2] at the current tau; returns the mean scale over the sample (tau advances by it
+        times dt)."""
+        s = self.value
+        moving = np.abs(v_nom) > self._EPS_V
+        if not moving.any():
+            # Nothing moves at this point of the segment (its start or its end): the scale is free.
+            self.reset(self.target)
+            return 0.5 * (s + self.target)
+        v = np.abs(v_nom[moving])
+        v_max = min(max(float(np.min((self._acc[moving] - np.abs(a_nom[moving]) * s * s) / v)), 1e-6), self.max_rate)
+        a_max = min(float(np.min(self._jerk[moving] / v)), self.max_acceleration)
+        inp, out = self._inp, self._out
+        inp.current_position, inp.current_velocity, inp.current_acceleration = [s], [self.rate], [self.acceleration]
+        inp.target_position, inp.target_velocity, inp.target_acceleration = [self.target], [0.0], [0.0]
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v_max], [a_max], [a_max / self.ramp_time]
+        try:
+            result = self._otg.update(inp, out)
+        except ruckig.RuckigError:  # no profile found from this state
+            result = ruckig.Result.Error
+        if result in (ruckig.Result.Working, ruckig.Result.Finished):
+            new, rate, acc = float(out.new_position[0]), float(out.new_velocity[0]), float(out.new_acceleration[0])
+        else:
+            # Ruckig found no profile (it happens for states at the edge of its numerics): one
+            # second-order step toward the target instead, s' moving by at most s''_max dt.
+            e = self.target - s
+            want = math.copysign(min(math.sqrt(2.0 * a_max * abs(e)), v_max), e)
+            rate = min(max(want, self.rate - a_max * self.dt), self.rate + a_max * self.dt)
+            new, acc = s + 0.5 * (self.rate + rate) * self.dt, (rate - self.rate) / self.dt
+        if abs(new - self.target) < 1e-9 and abs(rate) < 1e-6:
+            new, rate, acc = self.target, 0.0, 0.0   # arrived (Ruckig lands within rounding of it)
+        if new <= 0.0 or new >= 1.0:
+            new, rate, acc = min(max(new, 0.0), 1.0), 0.0, 0.0
+        self.value, self.rate, self.acceleration = new, rate, acc
+        return 0.5 * (s + new)
+
+
 class JointTrajectory:
     """The desired joint state of the arm, advanced one control sample at a time.
 
@@ -332,6 +466,7 @@ class JointTrajectory:
         acceleration_scale: float = 0.3,
         jerk_scale: float = 0.05,
         cartesian: CartesianLimits | None = None,
+        speed_scaling: SpeedScaleLimits | None = None,
     ) -> None:
         if not (math.isfinite(dt) and dt > 0.0):
             raise TrajectoryError(f"dt: {dt!r} is not a positive period [s]")
@@ -353,7 +488,12 @@ class JointTrajectory:
         # only once it is valid, so a failed retarget leaves the active segment untouched.
         self._buffers = [ruckig.Trajectory(_DOFS), ruckig.Trajectory(_DOFS)]
         self._active: ruckig.Trajectory | SampledSegment | None = None
+        # The segment's own time is (k + frac) dt: k samples at full speed, frac [samples] from
+        # time-scaled ones (a multiple of dt as long as the segment ran at full speed).
         self._k = 0
+        self._frac = 0.0
+        self._scalable = False           # a stop is never slowed down
+        self.speed = SpeedScale(limits.ddq_max, limits.dddq_max, speed_scaling or SpeedScaleLimits(), self.dt)
         self._duration = 0.0
         self._zero = _readonly(np.zeros(_DOFS))
         self._q_d = self._zero
@@ -364,10 +504,10 @@ class JointTrajectory:
 
     @classmethod
     def from_config(cls, cfg: Mapping[str, Any], limits: JointLimits, dt: float = 0.001) -> "JointTrajectory":
-        """From the ``trajectory`` section: velocity_scale, acceleration_scale, jerk_scale, cartesian."""
+        """From the ``trajectory`` section: velocity_scale, acceleration_scale, jerk_scale, cartesian, speed_scaling."""
         t = cfg["trajectory"]
         return cls(limits, dt, float(t["velocity_scale"]), float(t["acceleration_scale"]), float(t["jerk_scale"]),
-                   CartesianLimits.from_config(cfg))
+                   CartesianLimits.from_config(cfg), SpeedScaleLimits.from_config(cfg))
 
     # ------------------------------------------------------------------ state
 
@@ -398,8 +538,35 @@ class JointTrajectory:
 
     @property
     def time_in_segment(self) -> float:
-        """Time since the active segment started [s]."""
-        return self._k * self.dt
+        """The active segment's own time [s] (behind the clock while it is slowed down)."""
+        return (self._k + self._frac) * self.dt
+
+    @property
+    def speed_scale(self) -> float:
+        """The active segment's time scale in [0, 1] (1: as planned) [-]."""
+        return self.speed.value
+
+    def set_speed_scale(self, target: float) -> None:
+        """Slow the running (and every following) segment down to ``target`` in [0, 1] of its
+        planned speed, along its path, or speed it up again (:class:`SpeedScale`); 0 stops it on
+        its path. A stop (:meth:`stop`) is never slowed down."""
+        self.speed.set_target(target)
+
+    @property
+    def nominal_dq(self) -> np.ndarray:
+        """The active segment's velocity at the current point at its planned speed [rad/s] (what
+        the arm would move at with the scale at 1); zeros at rest."""
+        if self._active is None:
+            return self._zero
+        return np.asarray(self._active.at_time(self.time_in_segment)[1], dtype=float)
+
+    def _started(self, scalable: bool) -> None:
+        """A new segment from the current desired state: its time at 0 and its scale. From rest it
+        starts at the target scale (p' = 0 there, so dq stays continuous); from a moving state at 1,
+        which continues dq = p'(0) exactly."""
+        self._k, self._frac, self._scalable = 0, 0.0, scalable
+        at_rest = not (np.any(self._dq_d) or np.any(self._ddq_d))
+        self.speed.reset(self.speed.target if scalable and at_rest else 1.0)
 
     @property
     def duration(self) -> float:
@@ -426,7 +593,7 @@ class JointTrajectory:
         self._ddq_d = self._zero if ddq is None else _readonly(self._check_q(ddq, "ddq"))
         self._target = self._q_d
         self._active = None
-        self._k = 0
+        self._k, self._frac = 0, 0.0
         self._duration = 0.0
         self._initialised = True
 
@@ -465,7 +632,7 @@ class JointTrajectory:
         spare = self._buffers[1] if self._active is self._buffers[0] else self._buffers[0]
         try:
             result = self._otg.calculate(inp, spare)
-        except RuntimeError as e:  # ruckig.RuckigError: input rejected by Ruckig's validation
+        except ruckig.RuckigError as e:  # input rejected by Ruckig's validation
             raise TrajectoryError(f"Ruckig rejected the segment: {e}") from None
         if result != ruckig.Result.Working:
             raise TrajectoryError(f"Ruckig failed to plan the segment: {result}")
@@ -477,9 +644,9 @@ class JointTrajectory:
                     f"the segment would leave J{i + 1}'s position limits "
                     f"([{ext.min:.4f}, {ext.max:.4f}] vs [{lim.q_min[i]:.4f}, {lim.q_max[i]:.4f}])"
                 )
+        self._started(scalable=True)
         self._active = spare
         self._duration = float(spare.duration)
-        self._k = 0
         self._target = _readonly(q_t)
         return self._duration
 
@@ -537,7 +704,7 @@ class JointTrajectory:
         if np.max(np.abs(segment.q[0] - self._q_d)) > 1e-9:
             raise TrajectoryError("follow: the segment does not start at the current desired joints (planned from another state)")
         self._target = segment.q[-1]
-        self._k = 0
+        self._started(scalable=True)
         if len(segment.q) < 2:
             self.reset(self._target)
             return 0.0
@@ -593,9 +760,9 @@ class JointTrajectory:
         result = self._otg.calculate(inp, spare)
         if result != ruckig.Result.Working:
             raise TrajectoryError(f"Ruckig failed to plan the stop: {result}")
+        self._started(scalable=False)
         self._active = spare
         self._duration = float(spare.duration)
-        self._k = 0
         self._target = _readonly(np.array(spare.at_time(self._duration)[0]))
         return self._duration
 
@@ -604,21 +771,36 @@ class JointTrajectory:
     def step(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Advance one dt; the new desired (q_d [rad], dq_d [rad/s], ddq_d [rad/s^2]), read-only.
 
-        Once the segment ends the target is held at rest.
+        Once the segment ends the target is held at rest. While the speed scale is below 1 (or
+        changing) the segment's time advances by the scale (:class:`SpeedScale`).
         """
         traj = self._active
         if traj is None:
             return self._q_d, self._dq_d, self._ddq_d
-        self._k += 1
-        t = self._k * self.dt
+        sp = self.speed
+        if not self._scalable or sp.steady:
+            self._k += 1
+            s, sd = 1.0, 0.0
+        else:
+            _, v, a = traj.at_time(self.time_in_segment)
+            self._frac += sp.advance(np.asarray(v, dtype=float), np.asarray(a, dtype=float))
+            whole = math.floor(self._frac + 1e-9)
+            self._k, self._frac = self._k + whole, max(self._frac - whole, 0.0)
+            s, sd = sp.value, sp.rate
+        t = self.time_in_segment
         if t >= self._duration - 1e-12:
             self._q_d, self._dq_d, self._ddq_d = self._target, self._zero, self._zero
             self._active = None
         else:
             p, v, a = traj.at_time(t)
             self._q_d = _readonly(np.array(p))
-            self._dq_d = _readonly(np.array(v))
-            self._ddq_d = _readonly(np.array(a))
+            if s == 1.0 and sd == 0.0:
+                self._dq_d = _readonly(np.array(v))
+                self._ddq_d = _readonly(np.array(a))
+            else:
+                v = np.asarray(v, dtype=float)
+                self._dq_d = _readonly(v * s)
+                self._ddq_d = _readonly(np.asarray(a, dtype=float) * (s * s) + v * sd)
         return self._q_d, self._dq_d, self._ddq_d
 
     def path(self, n: int = 30) -> np.ndarray:
@@ -631,7 +813,7 @@ class JointTrajectory:
         traj = self._active
         if traj is None:
             return np.tile(self._q_d, (n, 1))
-        times = np.linspace(self._k * self.dt, self._duration, n)
+        times = np.linspace(self.time_in_segment, self._duration, n)
         return np.array([traj.at_time(float(t))[0] for t in times])
 
 

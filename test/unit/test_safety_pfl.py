@@ -67,10 +67,13 @@ class TestForceMonitor:
 
     def test_back_off(self, monitor):
         """Back off along -approach; without one, along the force the environment applies to the
-        robot; the back-off pose is 20 mm away with the same orientation."""
+        robot: franka's O_F_ext_hat_K is the wrench the robot exerts (a push on the end-effector
+        along +z reads -z, docs/interfaces.md), so -30 N along z backs off along +z; the back-off
+        pose is 20 mm away with the same orientation."""
+        assert not monitor.params.wrench_is_force_on_robot
         np.testing.assert_allclose(monitor.back_off_direction(np.array([0.0, 2.0, 0.0])), [0.0, -1.0, 0.0])
         feed(monitor, [-30.0])
-        np.testing.assert_allclose(monitor.back_off_direction(), [0.0, 0.0, -1.0])
+        np.testing.assert_allclose(monitor.back_off_direction(), [0.0, 0.0, 1.0])
         ee = pin.SE3(pin.utils.rotate("x", 0.3), np.array([0.5, 0.0, 0.3]))
         back = monitor.back_off_pose(ee, np.array([1.0, 0.0, 0.0]))
         np.testing.assert_allclose(back.translation, [0.48, 0.0, 0.3])

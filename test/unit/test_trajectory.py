@@ -452,3 +452,110 @@ class TestCartesian:
         v, a = np.vstack((v1, v2[1:])), np.vstack((a1, a2[1:]))
         assert np.all(np.abs(v[k + 1] - v[k]) <= AS * limits.ddq_max * DT + 1e-9)
         np.testing.assert_array_equal(q2[-1], q0)
+
+
+def run_scaled(tr, schedule, limit=200000, times=None):
+    """Step until done, setting the speed scale to schedule[k] at step k (a dict); the desired
+    states (k x 7 each) and the scale per step; the segment's own time per step into ``times``."""
+    qs, vs, as_, ss = [tr.q_d], [tr.dq_d], [tr.ddq_d], [tr.speed_scale]
+    k = 0
+    while not tr.done:
+        if k in schedule:
+            tr.set_speed_scale(schedule[k])
+        q, v, a = tr.step()
+        qs.append(q), vs.append(v), as_.append(a), ss.append(tr.speed_scale)
+        if times is not None:
+            times.append(tr.time_in_segment)
+        k += 1
+        assert k < limit, "segment never ended"
+    return np.array(qs), np.array(vs), np.array(as_), np.array(ss)
+
+
+def assert_continuous(limits, q, v, a, jerk_fraction=0.5):
+    """q, dq, ddq consistent and continuous: dq within Table 4.1, every velocity change within
+    ddq_max dt, every acceleration change within dddq_max dt (the segment's jerk_scale plus the
+    scale's jerk_fraction), and dq the derivative of q."""
+    assert np.all(np.abs(v) <= limits.dq_max)
+    assert np.all(np.abs(a) <= limits.ddq_max * (1 + 1e-9))
+    assert np.all(np.abs(np.diff(v, axis=0)) <= limits.ddq_max * DT * (1 + 1e-6))
+    assert np.all(np.abs(np.diff(a, axis=0)) <= (JS + jerk_fraction) * limits.dddq_max * DT * (1 + 1e-3))
+    np.testing.assert_allclose(np.diff(q, axis=0) / DT, 0.5 * (v[1:] + v[:-1]), atol=2e-4)
+
+
+class TestSpeedScaling:
+    def test_full_speed_is_the_plain_segment(self, config, limits, ready_pose):
+        """Scale 1 (never changed) steps the segment on its own samples: identical to before."""
+        target = ready_pose + np.array([0.5, -0.3, 0.2, 0.4, -0.6, 0.3, 1.0])
+        a, b = (JointTrajectory.from_config(config, limits) for _ in range(2))
+        for tr in (a, b):
+            tr.reset(ready_pose)
+            tr.plan(target)
+        b.set_speed_scale(1.0)
+        qa, va, aa = run(a)
+        qb, vb, ab, _ = run_scaled(b, {})
+        np.testing.assert_array_equal(qa, qb)
+        np.testing.assert_array_equal(va, vb)
+        np.testing.assert_array_equal(aa, ab)
+
+    def test_slow_stop_and_go_on_the_same_path(self, config, limits, ready_pose):
+        """Slowed to 30 %, stopped, then back to full speed mid-segment: every desired q is the
+        planned segment's at the scaled segment time (the same path, to 1e-6 rad of the 1 ms samples
+        interpolated), the arm stands still while the scale is 0 (not done) and ends exactly at the
+        target at rest; q, dq, ddq continuous throughout, the velocity 30 % of the planned one once
+        settled."""
+        target = ready_pose + np.array([0.8, 0.5, -0.5, 0.6, 0.5, 0.4, 0.5])
+        ref = JointTrajectory.from_config(config, limits)
+        ref.reset(ready_pose)
+        nominal = ref.plan(target)
+        planned, planned_v, _ = run(ref)
+        tr = JointTrajectory.from_config(config, limits)
+        tr.reset(ready_pose)
+        tr.plan(target)
+        times = []
+        q, v, a, s = run_scaled(tr, {300: 0.3, 700: 0.0, 1200: 1.0}, times=times)
+        assert_continuous(limits, q, v, a)
+        k = np.arange(len(planned))
+        on_path = np.column_stack([np.interp(np.array(times[:-1]) / DT, k, planned[:, j]) for j in range(7)])
+        assert np.max(np.abs(on_path - q[1:-1])) < 1e-6
+        np.testing.assert_allclose(v[650], 0.3 * np.array([np.interp(times[648] / DT, k, planned_v[:, j])
+                                                              for j in range(7)]), atol=1e-4)
+        np.testing.assert_array_equal(q[-1], target)
+        assert not v[-1].any()
+        assert np.all(s[1000:1200] == 0.0) and np.all(v[1000:1200] == 0.0)
+        np.testing.assert_array_equal(q[1000], q[1199])
+        assert s[650] == pytest.approx(0.3, abs=1e-6)
+        assert len(q) * DT > nominal + 0.5
+
+    def test_stop_by_scale_on_a_straight_segment(self, ctraj, solver, above_grasp, limits):
+        """PRE-GRASP's straight 0.20 m segment stopped by the scale at mid-way: panda_ee stays within
+        1 mm of the line and short of the goal while stopped; resumed, it ends on the goal."""
+        _, pose = above_grasp
+        goal = pin.SE3(pose.rotation, pose.translation - np.array([0.0, 0.0, 0.20]))
+        ctraj.plan_cartesian(solver, goal)
+        q, v, a, s = run_scaled(ctraj, {1000: 0.0, 1800: 1.0})
+        assert_continuous(limits, q, v, a)
+        P = np.array([solver.forward_kinematics(qq).translation for qq in q])
+        assert line_deviation(P, pose.translation, goal.translation) < 1e-3
+        assert P[1700][2] > goal.translation[2] + 0.02 and np.all(v[1400:1800] == 0.0)
+        assert np.linalg.norm(P[-1] - goal.translation) < 1e-5
+
+    def test_retarget_while_slowed_is_continuous(self, config, limits, ready_pose):
+        """A retarget while slowed down starts from the actual (slowed) state: continuous; a new
+        segment from rest starts at the current target scale."""
+        tr = JointTrajectory.from_config(config, limits)
+        tr.reset(ready_pose)
+        tr.plan(ready_pose + 0.6)
+        tr.set_speed_scale(0.4)
+        q1, v1, a1 = run(tr, 600)
+        tr.retarget(ready_pose + np.array([0.3, 0.2, 0.1, 0.2, 0.3, 0.1, 0.2]))
+        assert tr.speed_scale == 1.0
+        q2, v2, a2, _ = run_scaled(tr, {})
+        assert_continuous(limits, np.vstack((q1, q2[1:])), np.vstack((v1, v2[1:])), np.vstack((a1, a2[1:])))
+        tr.plan(ready_pose)
+        assert tr.speed_scale == pytest.approx(0.4)
+
+    def test_bad_scale_refused(self, traj):
+        """A scale outside [0, 1] or NaN is refused."""
+        for bad in (-0.1, 1.5, float("nan")):
+            with pytest.raises(TrajectoryError, match="speed scale"):
+                traj.set_speed_scale(bad)
