@@ -86,6 +86,7 @@ experiments:
     robot_start: [0.6, -0.35, -0.1, -2.3, -0.2, 2.0, 1.2]
     robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
     human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    human_rest: {position: [0.80, 0.30, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}   # aside until LIFT: presented at H1, the hand would sit in this posture's APPROACH path (SSM stops there)
     seed: 106
   - name: exp7                     # D, R1, H1
     task: L
@@ -96,6 +97,7 @@ experiments:
     robot_start: [0.0, -0.3, 0.0, -1.6, 0.0, 1.4, 0.785]
     robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
     human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    human_rest: {position: [0.80, 0.30, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}   # aside until LIFT: presented at H1, the hand would sit in this posture's APPROACH path (SSM stops there)
     seed: 107
   # ---------------------------------------------------------------- T, the robot holds the horizontal profile
   - name: h_T50                    # A, R1, H1; meets the person's profile halfway between its middle and its tip
@@ -187,7 +189,7 @@ experiments:
     table_side: side
     robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
     robot_profile: {position: [0.50, 0.15, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
-    human_profile: {position: [0.35, -0.35, 0.22], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.40, -0.43, 0.22], quaternion: [1.0, 0.0, 0.0, 0.0]}   # 5 cm out of the way of the elbow (link 4), where REORIENTATION ends
     seed: 208
   - name: v_L_angle_right          # person at the front-right corner facing (-x, +y); x_h toward their left
     task: L

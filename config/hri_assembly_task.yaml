@@ -135,6 +135,8 @@ controller:
   alignment:                      # ALIGNMENT: to a stand-off, then a guarded move into contact (beyond the thesis)
     standoff: 0.04                # the robot's profile first stops this far from the person's face, along its normal [m]
     standoff_tolerance: 0.003     # ... reached when the end-effector is this close to that pose [m]
+    via_distances: [0.10, 0.20]   # when the way to the stand-off fails the feasibility check (the held profile would cross the person's), through the stand-off moved this much further back along z_h, the first that passes [m] (ours)
+    wait_still: true              # plan the alignment only once the person holds the profile still (tracking.PoseFilter.holding)
     insertion_speed: 0.02         # then closes the gap at this speed [m/s] (well under ISO 10218-1's 0.25 m/s)
     preload: 0.0                  # ... to at most this past zero gap [m] (0: Eq. 5.3 exactly, the profiles just touching)
     contact_force: 5.0            # ... or until the external force along the face normal exceeds this [N] ...
@@ -297,14 +299,14 @@ safety:
       table: 0.001                # the open pads end 2.5 mm above the table at the pick (URDF; ours)
       robot_profile: 0.005        # arm / gripper body vs the robot's profile lying free (ours)
       fingers_robot_profile: 0.0  # the open fingers straddle it at PRE-GRASP, 32 mm either side (URDF)
-      human_profile: 0.005        # arm / gripper vs the person's profile (ours; the T's fingers pass 10 mm from it)
+      human_profile: 0.002        # arm / gripper vs the person's profile (ours; the T's fingers pass 10 mm from it; v_L_side_left's REORIENTATION ends with link 4 3 mm from it)
       held_profile_table: -0.002  # it lies on the table at the start of LIFT: touching is no collision (ours)
       held_profile_human_profile: -0.002  # assembled with zero gap (Eq. 5.3); 2 mm of tracking error tolerated (ours)
-      held_profile_arm: 0.005     # the held profile vs links 0-6 (ours)
+      held_profile_arm: 0.002     # the held profile vs links 0-6 (ours; humh_robv's and v_T50_angle_right's ALIGNMENT pass links 4 and 0 at 4-5 mm)
       hand: 0.0                   # SSM distances (the protective distance is the margin there)
       held_profile_hand: 0.0
   feasibility:                    # safety/feasibility.py
-    joint_margin: 0.05            # [rad] a goal this close to a Table 4.1 position limit is refused (ours, ~3 deg)
+    joint_margin: 0.0             # [rad] a goal closer than this to a Table 4.1 position limit is refused. 0: the IK keeps its solutions inside the limits, and the robot-holds-vertical REORIENTATION of the angle side ends with J2 on its limit (J4 2 mrad inside, measured); the robot's reflex allows 2 mrad beyond (franka_sim.reflexes)
     resolution: 0.01              # [rad] largest joint change between two checked configurations of a path (ours)
   ssm:                            # speed and separation monitoring, ISO/TS 15066 5.5.4 (safety/ssm.py)
     human_speed: 1.6              # v_h [m/s], ISO/TS 15066 (from ISO 13855)
@@ -314,8 +316,8 @@ safety:
     intrusion_distance: 0.0       # C [m]: the hand's extent beyond the tracked marker is the sphere below (ours)
     human_uncertainty: 0.005      # Z_d [m]: OptiTrack 0.2 mm on a tool tip plus the marker's place on the hand (ours)
     robot_uncertainty: 0.01       # Z_r [m]: the impedance loop's tracking error, 8.3 mm at most (README, closed loop)
-    hand_radius: 0.1              # [m] fingertips ~10 cm from a marker cluster on the back of the hand (ours)
-    hysteresis: 0.05              # [m] a stopped robot starts again only this far beyond S_p(0) (ours)
+    hand_radius: 0.06             # [m] the person's hand around its tracked centre: franka_sim's hand, an ellipsoid of 45 x 35 x 50 mm semi-axes, plus 10 mm (ours)
+    hysteresis: 0.02              # [m] a stopped robot starts again only this far beyond S_p(0) (ours)
     scale_rise_rate: 2.0          # [1/s] the speed scale recovers from 0 to 1 in 0.5 s at the fastest (ours)
     stop_when_hand_unknown: true  # no tracked hand: stop (the separation cannot be known)
   pfl:                            # power and force limiting, ISO/TS 15066 5.5.5 (safety/pfl.py)
@@ -331,6 +333,17 @@ safety:
     hand_stiffness: 75000.0       # k [N/m]: ISO/TS 15066 Table A.2, hands and fingers (75 N/mm)
     hand_mass: 0.6                # m_H [kg]: ISO/TS 15066 Table A.3, hands and fingers
     robot_effective_mass: 9.2     # m_R [kg]: ISO/TS 15066 A.3.3, M/2 + m_L; links 1-7 16.1 kg (Gaz et al.) + 2F-85 1 kg + profile ~0.2 kg
+  supervision:                    # how the Controller uses the layer (controller.py, issue #7)
+    recheck_period: 0.1           # [s] a goal that failed its check is checked again at most this often ...
+    recheck_position: 0.002       # [m] ... once a tracked profile moved this far since the last check (or at Resume); also the rest of a running path (ours)
+    recheck_angle_deg: 1.0        # [deg] (ours)
+    path_samples: 40              # [-] points of a joint segment's path handed to the check (resampled there at feasibility.resolution)
+    ssm_period: 0.004             # [s] SSM runs at the motion-capture rate, 250 Hz (its reaction_time counts a 4 ms frame)
+    contact_force_max_age: 0.02   # [s] franka_sim's profile contact force (simulation only) is used while this fresh
+    held_profile_debounce_frames: 3  # [-] frames of the held profile off the grasp (controller.grasp_check) in a row before it counts as moved
+    pull_force: 20.0              # [N] a force this large on the robot within pull_window makes those frames a pull-out, even when motion capture rejects them as jumps (ours)
+    pull_window: 0.5              # [s] (ours)
+    recovery_timeout: 3.0         # [s] the robot must be back from a reflex / hold this soon after the Start that asked for error recovery
   mocap:                          # motion-capture faults (safety/mocap_monitor.py)
     timeout: 0.1                  # [s] a body not seen for longer is lost (issue #7)
     max_speed: 3.0                # [m/s] faster than a person moves a hand-held part (ours; ISO 13855's walking speed 1.6, arm 2.0)

@@ -33,8 +33,11 @@ class State(str, Enum):
     ERROR = "ERROR"
 
 
-#: States in which the robot works with the person on purpose (reduced speed, contact allowed).
-COLLABORATIVE_STATES = frozenset({State.ALIGNMENT, State.ASSEMBLY, State.RELEASE})
+#: States in which the robot works with the person on purpose (reduced speed, contact allowed):
+#: power and force limiting (ISO/TS 15066); RETREAT backs out of the assembly the person holds.
+COLLABORATIVE_STATES = frozenset({State.ALIGNMENT, State.ASSEMBLY, State.RELEASE, State.RETREAT})
+#: States in which the robot works on its own: speed and separation monitoring against the person's hand.
+SSM_STATES = frozenset({State.APPROACH, State.PRE_GRASP, State.GRASP, State.LIFT, State.REORIENTATION})
 #: States that move the arm along a planned segment (an offline Ruckig trajectory).
 OFFLINE_MOTION_STATES = frozenset({State.APPROACH, State.PRE_GRASP, State.LIFT, State.REORIENTATION, State.RETREAT})
 #: States the operator's Stop can interrupt.

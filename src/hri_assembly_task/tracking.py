@@ -64,10 +64,17 @@ def check_pose(pose: pin.SE3, name: str = "pose") -> pin.SE3:
     """``pose`` if it is a finite SE3 with an orthonormal, right-handed rotation; else TrackingError."""
     if not isinstance(pose, pin.SE3):
         raise TrackingError(f"{name}: expected a pinocchio.SE3, got {type(pose).__name__}")
-    R, p = pose.rotation, pose.translation
-    if not (np.all(np.isfinite(R)) and np.all(np.isfinite(p))):
+    M = pose.homogeneous
+    if not np.isfinite(M).all():
         raise TrackingError(f"{name}: non-finite values")
-    if not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0.0:
+    R = M[:3, :3]
+    # Orthonormal: |R^T R - I| <= 1e-6 elementwise; right-handed: (x cross y) . z > 0. Written out:
+    # this runs on every motion-capture frame, and np.allclose / np.linalg.det cost tens of us.
+    E = R.T @ R
+    E.flat[::4] -= 1.0
+    x, y, z = R[:, 0], R[:, 1], R[:, 2]
+    det = (x[1] * y[2] - x[2] * y[1]) * z[0] + (x[2] * y[0] - x[0] * y[2]) * z[1] + (x[0] * y[1] - x[1] * y[0]) * z[2]
+    if float(np.abs(E).max()) > 1e-6 or det < 0.0:
         raise TrackingError(f"{name}: the rotation is not orthonormal and right-handed")
     return pose
 

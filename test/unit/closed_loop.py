@@ -1,6 +1,8 @@
 """A closed loop for the Controller without ROS or MuJoCo: a gravity-free Pinocchio plant (the
-torque interface of a robot that compensates gravity itself), motion capture of both profiles at
-250 Hz, and a gripper that grasps when the fingers are around the profile."""
+torque interface of a robot that compensates gravity itself), motion capture of both profiles and
+of the person's hand (gripping the profile where franka_sim's person does) at 250 Hz, and a
+gripper that grasps when the fingers are around the profile. ``wrench`` (franka's sign) and
+``hand`` can be scripted per step for the safety layer's tests."""
 
 from __future__ import annotations
 
@@ -28,6 +30,10 @@ class Loop:
     log: dict[str, list[np.ndarray]] = field(default_factory=lambda: {"q": [], "dq": [], "tau": [], "q_d": []})
     human_motion: object = None
     drop_gripper_commands: int = 0  # lose this many commands on the way to gripper_node
+    hand: object = None             # t -> hand position [m] or None (not seen); default: gripping the person's profile
+    wrench: object = None           # t -> O_F_ext_hat_K (6) [N, Nm]; default zero
+    mocap_filter: object = None     # (t, body, pose) -> pose to publish, or None (not published)
+    person: object = None           # a franka_sim SimulatedPerson: the person's profile (rest, presentation, tremor, drift)
 
     def __post_init__(self) -> None:
         kin = self.controller.kin
@@ -37,6 +43,9 @@ class Loop:
         self.data = self.model.createData()
         self._pending: list[tuple[float, str]] = []
         self._tau = np.zeros(7)
+        self._person_state = ""
+        grip = self.controller.cfg["franka_sim"]["person"]["grip_offset"]
+        self.grip = pin.SE3(np.eye(3), np.array(grip, dtype=float))
 
     def ee(self) -> pin.SE3:
         return self.controller.kin.forward_kinematics(self.q)
@@ -72,12 +81,26 @@ class Loop:
         k = int(round(self.t / c.dt))
         if self.attached is not None:
             self.robot_profile = self.ee() * self.attached
+        if self.person is not None:
+            if c.state.value != self._person_state:
+                self._person_state = c.state.value
+                self.person.on_task_state(c.state.value, k * 1_000_000)
+            self.human_profile = self.person.profile_pose(k * 1_000_000).to_se3()
         if k % 4 == 0:  # 250 Hz motion capture
             human = self.human_motion(self.t, self.human_profile) if self.human_motion else self.human_profile
-            c.on_mocap("robot_profile", self.robot_profile, self.t)
-            c.on_mocap("human_profile", human, self.t)
+            if self.hand is None:
+                hand = human * self.grip
+            else:
+                p = self.hand(self.t)
+                hand = None if p is None else pin.SE3(np.eye(3), np.asarray(p, dtype=float))
+            for body, pose in (("robot_profile", self.robot_profile), ("human_profile", human), ("human_hand", hand)):
+                if pose is not None and self.mocap_filter is not None:
+                    pose = self.mocap_filter(self.t, body, pose)
+                if pose is not None:
+                    c.on_mocap(body, pose, self.t)
         self._gripper()
-        out = c.update(RobotSample(self.t, self.q.copy(), self.dq.copy(), self._tau.copy(), self.ee()))
+        F = np.zeros(6) if self.wrench is None else np.asarray(self.wrench(self.t), dtype=float)
+        out = c.update(RobotSample(self.t, self.q.copy(), self.dq.copy(), self._tau.copy(), self.ee(), F))
         self._tau = out.tau
         ddq = pin.aba(self.model, self.data, self.q, self.dq, out.tau)
         self.dq = self.dq + ddq * c.dt
@@ -101,3 +124,17 @@ class Loop:
     def run_for(self, seconds: float) -> None:
         for _ in range(int(round(seconds / self.controller.dt))):
             self.step()
+
+
+def scenario_loop(controller: Controller, scenario, seed: int | None = None) -> Loop:
+    """The closed loop of a scenario / experiment entry, its person played by franka_sim's
+    SimulatedPerson (human_rest, presentation on the controller's states, tremor and drift)."""
+    from hri_assembly_task.sim.person import SimulatedPerson
+    from hri_assembly_task.sim.transforms import Pose
+
+    cfg = controller.cfg
+    grip = Pose(np.array(cfg["franka_sim"]["person"]["grip_offset"], dtype=float), np.array([1.0, 0.0, 0.0, 0.0]))
+    rng = np.random.default_rng(scenario.seed if seed is None else seed)
+    person = SimulatedPerson(cfg["franka_sim"]["person"], scenario, grip, rng)
+    return Loop(controller, scenario.robot_start.copy(), scenario.robot_profile, person.profile_pose(0).to_se3(),
+                person=person)

@@ -189,18 +189,45 @@ class ForceMonitor:
 
 
 class GuardedApproach:
-    """The approach speed as a function of the remaining distance to contact (module docstring).
+    """A guarded move into contact (ALIGNMENT's insertion): the approach speed as a function of the
+    remaining distance to contact (module docstring), and the contact itself, a push along the
+    approach above ``contact_force`` [N] that lasts ``contact_debounce`` [s] (so one noisy sample
+    is not contact).
 
     Args:
         params: PFL parameters (contact_speed [m/s], approach_deceleration [m/s^2]).
         max_speed: the approach's speed far from contact [m/s] (e.g. ISO 10218-1's 0.25 m/s).
+        contact_force: the push that is contact [N] (well under PFL's force_threshold).
+        contact_debounce: how long it must last [s].
     """
 
-    def __init__(self, params: PFLParams, max_speed: float) -> None:
+    def __init__(self, params: PFLParams, max_speed: float, contact_force: float = 5.0,
+                 contact_debounce: float = 0.02) -> None:
         if not (math.isfinite(max_speed) and max_speed > 0.0):
             raise SafetyError(f"max_speed: {max_speed!r} is not a positive speed [m/s]")
+        if not (math.isfinite(contact_force) and 0.0 < contact_force < params.force_threshold):
+            raise SafetyError(f"contact_force: {contact_force!r} N must lie in (0, force_threshold = "
+                              f"{params.force_threshold:g} N)")
+        if not (math.isfinite(contact_debounce) and contact_debounce >= 0.0):
+            raise SafetyError(f"contact_debounce: {contact_debounce!r} is not a duration [s]")
         self.params = params
         self.max_speed = float(max_speed)
+        self.contact_force = float(contact_force)
+        self.contact_debounce = float(contact_debounce)
+        self._pushed = 0.0
+
+    def reset(self) -> None:
+        """A new approach: no push seen yet."""
+        self._pushed = 0.0
+
+    def contact(self, push: float, dt: float) -> bool:
+        """One sample of the push along the approach [N] (the force the robot exerts toward the
+        contact), dt [s] since the previous: True once it has stayed above contact_force for
+        contact_debounce."""
+        if not math.isfinite(push):
+            raise SafetyError(f"push: {push!r} is not a force [N]")
+        self._pushed = self._pushed + dt if push > self.contact_force else 0.0
+        return self._pushed >= self.contact_debounce - 1e-12
 
     def speed_limit(self, distance: float) -> float:
         """v(d) = min(v_max, sqrt(v_c^2 + 2 a max(d, 0))) [m/s] at a distance d [m] to contact."""

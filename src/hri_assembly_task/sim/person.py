@@ -78,7 +78,10 @@ class SimulatedPerson:
         self._q = np.empty(4)
         self.present_pose = Pose.from_se3(scenario.human_profile)
         self.rest_pose = Pose.from_se3(scenario.human_rest) if scenario.human_rest is not None else None
-        self.present_on = {str(s) for s in person.get("present_on_states", [])}
+        # A scenario may say when its person presents (extra key present_on_states), e.g. only once
+        # the robot is ready to align, when the presented hand would sit in the robot's own path.
+        present_on = scenario.extra.get("present_on_states", person.get("present_on_states", []))
+        self.present_on = {str(s) for s in present_on}
         self.presented = self.rest_pose is None
         start = self.rest_pose if self.rest_pose is not None else self.present_pose
         self._seg = _Segment(start.copy(), start.copy(), 0, 0)
