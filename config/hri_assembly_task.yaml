@@ -137,9 +137,9 @@ controller:
     standoff_tolerance: 0.003     # ... reached when the end-effector is this close to that pose [m]
     via_distances: [0.10, 0.20]   # when the way to the stand-off fails the feasibility check (the held profile would cross the person's), through the stand-off moved this much further back along z_h, the first that passes [m] (ours)
     wait_still: true              # plan the alignment only once the person holds the profile still (tracking.PoseFilter.holding)
-    insertion_speed: 0.02         # then closes the gap at this speed [m/s] (well under ISO 10218-1's 0.25 m/s)
+    insertion_speed: 0.04         # then closes the gap as a guarded move (safety.pfl.GuardedApproach): this fast far from contact, slowing to safety.pfl.contact_speed (0.02 m/s) at zero gap [m/s] (well under ISO 10218-1's 0.25 m/s)
     preload: 0.0                  # ... to at most this past zero gap [m] (0: Eq. 5.3 exactly, the profiles just touching)
-    contact_force: 5.0            # ... or until the external force along the face normal exceeds this [N] ...
+    contact_force: 5.0            # ... until the external force along the face normal exceeds this [N] (the guarded move's contact) ...
     contact_debounce: 0.02        # ... for this long [s]
   grasp_check:                    # the held profile as motion capture sees it must be this close to the planned grasp
     max_offset: 0.02              # [m]
@@ -306,7 +306,7 @@ safety:
       hand: 0.0                   # SSM distances (the protective distance is the margin there)
       held_profile_hand: 0.0
   feasibility:                    # safety/feasibility.py
-    joint_margin: 0.0             # [rad] a goal closer than this to a Table 4.1 position limit is refused. 0: the IK keeps its solutions inside the limits, and the robot-holds-vertical REORIENTATION of the angle side ends with J2 on its limit (J4 2 mrad inside, measured); the robot's reflex allows 2 mrad beyond (franka_sim.reflexes)
+    joint_margin: 0.015           # [rad] a goal closer than this to a Table 4.1 position limit is refused; the planner's IK keeps it too (ours: the impedance loop overshot goals on a limit by up to 9 mrad, closed loop, and the robot's reflex allows 2 mrad beyond, franka_sim.reflexes; v_T50_front_left's straight RETREAT ends 18 mrad inside J5's)
     resolution: 0.01              # [rad] largest joint change between two checked configurations of a path (ours)
   ssm:                            # speed and separation monitoring, ISO/TS 15066 5.5.4 (safety/ssm.py)
     human_speed: 1.6              # v_h [m/s], ISO/TS 15066 (from ISO 13855)

@@ -200,8 +200,13 @@ class Controller:
         self.dt = float(c["dt"])
         self.limits = JointLimits.from_config(config)
         self.kin = kinematics or KinematicsSolver(config=config)
-        # Planning jobs run on another thread: they get a solver (Pinocchio model and data) of their own.
-        self.plan_kin = KinematicsSolver(self.kin.urdf_path, config=config, ee_frame=self.kin.ee_frame)
+        # Planning jobs run on another thread: they get a solver (Pinocchio model and data) of their
+        # own. Its IK keeps the feasibility check's joint margin, so goals it finds pass that check
+        # (and a pose that can only be reached nearer a limit is infeasible, not a reflex waiting).
+        margin = float(config["safety"]["feasibility"]["joint_margin"])
+        plan_cfg = {**config, "kinematics": {**config["kinematics"], "ik": {
+            **config["kinematics"]["ik"], "limit_margin": max(float(config["kinematics"]["ik"]["limit_margin"]), margin)}}}
+        self.plan_kin = KinematicsSolver(self.kin.urdf_path, config=plan_cfg, ee_frame=self.kin.ee_frame)
         self.robot_geom, self.human_geom = profiles_from_config(config)
         self.executor = SubtaskExecutor(self.plan_kin, config, self.robot_geom, self.human_geom)
         self.traj = JointTrajectory.from_config(config, self.limits, self.dt)
@@ -680,8 +685,8 @@ class Controller:
             elif cmd == "resume":
                 if self.state is State.SAFE_HOLD and self._hold_from is not None:
                     # The operator looked: a jumped body's new place is taken, the goal checked again.
-                    for body in NEEDED_BODIES.get(self._hold_from, ()):
-                        if self.mocap_monitor.state(body) == "jumped":
+                    for body in TRACKED_BODIES:
+                        if self.mocap_monitor.state(body) in ("jumped", "lost"):
                             self.mocap_monitor.accept_next(body)
                     self._force_recheck = HOLD_FEASIBILITY in self._holds
                     if HOLD_OPERATOR in self._holds:
@@ -889,16 +894,24 @@ class Controller:
                 poses = goal
                 listed = poses if isinstance(poses, list) else [poses]
                 error: TrajectoryError | None = None
+                failed: tuple[SampledSegment, FeasibilityResult] | None = None
                 for pose in listed:
                     try:
                         seg = self.traj.cartesian_segment(self.plan_kin, pose, seed, max_speed=speed)
-                        return poses, seg, self._check(seg.q, seg.q[-1], scene, what)
                     except TrajectoryError as e:
                         error = e
+                        continue
+                    check = self._check(seg.q, seg.q[-1], scene, what)
+                    if check.ok:
+                        return poses, seg, check
+                    failed = failed or (seg, check)
+                if failed is not None and not joint_fallback:
+                    return poses, failed[0], failed[1]
                 if joint_fallback:
                     # No straight line within the joint limits: a joint-space segment to the first pose.
                     q = self.executor.solve(listed[0], seed, posture=posture)
-                    return poses, q, self._check(None if q is None else self._line(seed, q), q, scene, what)
+                    check = self._check(None if q is None else self._line(seed, q), q, scene, what)
+                    return poses, q, (check if check.ok or failed is None else failed[1])
                 assert error is not None
                 return poses, None, FeasibilityResult(False, "ik", f"no straight {what} segment: {error}")
 

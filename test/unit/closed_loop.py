@@ -34,6 +34,8 @@ class Loop:
     wrench: object = None           # t -> O_F_ext_hat_K (6) [N, Nm]; default zero
     mocap_filter: object = None     # (t, body, pose) -> pose to publish, or None (not published)
     person: object = None           # a franka_sim SimulatedPerson: the person's profile (rest, presentation, tremor, drift)
+    robot_mode: int = 1             # FrankaState.robot_mode: 2 (reflex) and 3 (hold) brake the arm
+    robot_errors: str = ""
 
     def __post_init__(self) -> None:
         kin = self.controller.kin
@@ -91,8 +93,8 @@ class Loop:
             if self.hand is None:
                 hand = human * self.grip
             else:
-                p = self.hand(self.t)
-                hand = None if p is None else pin.SE3(np.eye(3), np.asarray(p, dtype=float))
+                p = self.hand(self.t)   # a position; the hand keeps its grip's orientation
+                hand = None if p is None else pin.SE3((human * self.grip).rotation, np.asarray(p, dtype=float))
             for body, pose in (("robot_profile", self.robot_profile), ("human_profile", human), ("human_hand", hand)):
                 if pose is not None and self.mocap_filter is not None:
                     pose = self.mocap_filter(self.t, body, pose)
@@ -100,11 +102,15 @@ class Loop:
                     c.on_mocap(body, pose, self.t)
         self._gripper()
         F = np.zeros(6) if self.wrench is None else np.asarray(self.wrench(self.t), dtype=float)
-        out = c.update(RobotSample(self.t, self.q.copy(), self.dq.copy(), self._tau.copy(), self.ee(), F))
+        out = c.update(RobotSample(self.t, self.q.copy(), self.dq.copy(), self._tau.copy(), self.ee(), F,
+                                   self.robot_mode, self.robot_errors))
         self._tau = out.tau
-        ddq = pin.aba(self.model, self.data, self.q, self.dq, out.tau)
-        self.dq = self.dq + ddq * c.dt
-        self.q = self.q + self.dq * c.dt
+        if self.robot_mode in (2, 3):   # brakes on: commands ignored
+            self.dq = np.zeros(7)
+        else:
+            ddq = pin.aba(self.model, self.data, self.q, self.dq, out.tau)
+            self.dq = self.dq + ddq * c.dt
+            self.q = self.q + self.dq * c.dt
         self.t += c.dt
         for key, v in (("q", self.q), ("dq", self.dq), ("tau", out.tau), ("q_d", out.q_d)):
             self.log[key].append(v.copy())

@@ -25,6 +25,20 @@ def make_loop(config, spec, human=None):
     return loop
 
 
+def carry(loop, goal, seconds):
+    """The person carries their profile from where it is to ``goal`` in ``seconds`` (a straight line,
+    orientation slerped), at a human speed: motion capture follows it frame by frame."""
+    start, t0 = loop.human_profile, loop.t
+    step = pin.log6(start.actInv(goal))
+
+    def motion(t, _h):
+        s = min(max((t - t0) / seconds, 0.0), 1.0)
+        return start * pin.exp6(step * (3 * s * s - 2 * s ** 3))
+
+    loop.human_motion = motion
+    loop.human_profile = goal
+
+
 def check_limits(loop, limits):
     q, dq, tau = (np.array(loop.log[k]) for k in ("q", "dq", "tau"))
     assert np.all(q >= limits.q_min - 1e-6) and np.all(q <= limits.q_max + 1e-6)
@@ -134,20 +148,27 @@ class TestOperatorCommands:
         loop.run_for(0.01)
         assert c.state.value == "IDLE" and c.alert_level == 3 and "task" in c.alert
 
-    def test_unreachable_person_is_an_error_with_a_reason(self, config):
-        """A person's profile 2 m away: ERROR after LIFT with the IK reason; nothing moves afterwards."""
+    def test_unreachable_person_is_a_safe_hold_until_reachable(self, config):
+        """A person's profile 2 m away: SAFE_HOLD after LIFT (thesis 3.4) naming the failed check (IK)
+        and the motion; nothing moves while held; once the person brings the profile within reach the
+        check passes again and the task resumes into ALIGNMENT and reaches ASSEMBLY."""
         far = pin.SE3(HORIZONTAL.rotation, np.array([2.0, 0.0, 0.3]))
+        sc = find_scenario("config/scenarios.yaml", "default")
         loop = make_loop(config, TaskSpec(assignment="HumV_RobH"), far)
-        assert not loop.run_until("ASSEMBLY", 20.0)
+        assert not loop.run_until("ASSEMBLY", 12.0)
         c = loop.controller
-        assert c.state.value == "ERROR" and "align" in c.alert and c.alert_level == 3
-        loop.run_for(1.0)
+        assert c.state.value == "SAFE_HOLD" and c.alert_level == 2
+        assert "alignment" in c.alert and "ik" in c.alert and "inverse kinematics" in c.alert
+        assert dict(c.status().holds).keys() == {"feasibility"}
+        assert c.status().collaborative_mode == "safety_rated_monitored_stop"
+        loop.run_for(0.5)
         q_held = loop.q.copy()
         loop.run_for(1.0)
         assert np.linalg.norm(loop.q - q_held) < 1e-4
-        c.command("reset")
-        loop.run_for(0.01)
-        assert c.state.value == "IDLE"
+        carry(loop, sc.human_profile, 2.5)
+        assert loop.run_until("ASSEMBLY", 15.0), (loop.states, c.alert)
+        assert loop.states[-3:] == ["SAFE_HOLD", "ALIGNMENT", "ASSEMBLY"]
+        check_limits(loop, JointLimits.from_config(config))
 
     def test_lost_gripper_command_is_resent(self, config):
         """A gripper command gripper_node never acknowledged is sent again; the task goes on."""

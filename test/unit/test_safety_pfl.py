@@ -109,3 +109,20 @@ class TestContactSpeed:
         assert g.scale(0.0, 0.25) == pytest.approx(p.contact_speed / 0.25) and g.scale(1.0, 0.1) == 1.0
         with pytest.raises(SafetyError):
             g.speed_limit(math.nan)
+
+
+class TestGuardedApproach:
+    def test_speed_and_contact(self, config):
+        """v(d) = min(v_max, sqrt(v_c^2 + 2 a d)): v_max far away, v_c = 0.02 m/s at contact; contact
+        is a push above contact_force that lasts contact_debounce (one 1 ms spike is not)."""
+        from hri_assembly_task.safety.pfl import GuardedApproach, PFLParams
+
+        g = GuardedApproach(PFLParams.from_config(config), 0.04, contact_force=5.0, contact_debounce=0.02)
+        assert g.speed_limit(0.04) == pytest.approx(0.04)
+        assert g.speed_limit(0.0) == pytest.approx(0.02)
+        assert g.speed_limit(0.001) == pytest.approx(np.sqrt(0.02 ** 2 + 2 * 0.25 * 0.001))
+        assert not g.contact(50.0, DT) and not g.contact(0.0, DT)
+        hits = [g.contact(6.0, DT) for _ in range(25)]
+        assert hits.index(True) == 19
+        with pytest.raises(SafetyError):
+            GuardedApproach(PFLParams.from_config(config), 0.04, contact_force=60.0)
