@@ -211,3 +211,112 @@ experiments:
     robot_profile: {position: [0.45, 0.20, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
     human_profile: {position: [0.60, -0.15, 0.22], quaternion: [0.382683, 0.0, 0.0, -0.92388]}
     seed: 210
+  # ---------------------------------------------------------------- fault cases (issue #7)
+  # exp1's scene with one injected fault each (sim/faults.py; kill_controller is the runner's,
+  # evaluation/faults.py) and the reaction expected (`expect`: the state entered, at most
+  # within_s after the fault started, and whether the task then completes). metrics.csv reports
+  # fault_reaction, fault_recovered and fault_expected.
+  - name: fault_mocap_loss
+    # the person's profile occluded for 0.5 s while the robot aligns: SAFE_HOLD 0.1 s after its last frame, then on to DONE
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    faults: [{kind: mocap_loss, body: human_profile, at_state: ALIGNMENT, after_s: 0.5, duration_s: 0.5}]
+    expect: {reaction: SAFE_HOLD, within_s: 0.12, completes: true}
+    seed: 301
+  - name: fault_mocap_nan
+    # the person's profile streamed as NaN for 0.5 s: rejected, then SAFE_HOLD (not seen), then on to DONE
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    faults: [{kind: mocap_nan, body: human_profile, at_state: ALIGNMENT, after_s: 0.5, duration_s: 0.5}]
+    expect: {reaction: SAFE_HOLD, within_s: 0.12, completes: true}
+    seed: 302
+  - name: fault_mocap_jump
+    # the person's profile seen 0.3 m off for 0.5 s: never followed, SAFE_HOLD (not seen), then on to DONE
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    faults: [{kind: mocap_jump, body: human_profile, at_state: ALIGNMENT, after_s: 0.5, duration_s: 0.5, value: 0.3}]
+    expect: {reaction: SAFE_HOLD, within_s: 0.12, completes: true}
+    seed: 303
+  - name: fault_move_human_profile
+    # the person lifts the profile 0.6 m, out of reach, during ALIGNMENT and brings it back down after 4 s: SAFE_HOLD (feasibility) once it is out of reach, resumed once back and still
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    faults: [{kind: move_human_profile, at_state: ALIGNMENT, after_s: 0.3, duration_s: 4.0, value: {position: [0.62, 0.05, 0.95], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}}]
+    expect: {reaction: SAFE_HOLD, within_s: 5.0, completes: true}
+    seed: 304
+  - name: fault_push_arm
+    # a 60 N push on the end-effector during APPROACH for 0.3 s: SAFE_HOLD (contact) within 10 ms, a 20 mm back-off, then on to DONE
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    faults: [{kind: push_arm, at_state: APPROACH, after_s: 0.5, duration_s: 0.3, value: [0.0, 0.0, 60.0]}]
+    expect: {reaction: SAFE_HOLD, within_s: 0.02, completes: true}
+    seed: 305
+  - name: fault_pull_profile
+    # a 250 N pull down on the held profile during LIFT for 50 ms: it slides out of the pads (they hold about 200 N); ERROR
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    faults: [{kind: pull_profile, at_state: LIFT, after_s: 0.5, duration_s: 0.05, value: [0.0, 0.0, -250.0]}]
+    expect: {reaction: ERROR, within_s: 0.1, completes: false}
+    seed: 306
+  - name: fault_gripper_failure
+    # the gripper faults during APPROACH (and stays faulted): ERROR
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    faults: [{kind: gripper_failure, at_state: APPROACH, after_s: 0.5, duration_s: 0.0}]
+    expect: {reaction: ERROR, within_s: 0.1, completes: false}
+    seed: 307
+  - name: fault_kill_controller
+    # the controller node killed during APPROACH, restarted 2 s (wall) later: franka_sim's watchdog holds the arm at the unanswered sample; the restarted controller waits in IDLE for the operator's Start, then the task runs to DONE
+    task: L
+    t_percentage: 0
+    assignment: HumV_RobH
+    hand: right
+    table_side: front
+    robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
+    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.62, 0.05, 0.35], quaternion: [0.0, 0.7071067811865476, 0.0, -0.7071067811865476]}
+    faults: [{kind: kill_controller, at_state: APPROACH, after_s: 1.0, duration_s: 2.0}]
+    expect: {reaction: HOLD, within_s: 0.005, completes: true}
+    seed: 308

@@ -151,6 +151,8 @@ controller:
     mocap_frame: world            # the motion-capture world frame (mocap_optitrack's convention)
     mocap_bodies: [robot_profile, human_profile, human_hand]
     lockstep_sync_timeout: 0.5    # longest wait for the simulator's motion-capture frames of a sample [s of wall time]
+    calibration_timeout: 2.0      # no world -> panda_link0 calibration on tf this long after start: an error for the operator [s of wall time]
+    gripper_connect_wait: 2.0     # lockstep: a gripper command with no connection to gripper_node yet waits this long for one [s of wall time]
     data_rate: 1000.0             # Data telemetry rate [Hz] (the thesis logged at the control rate)
 
 # gripper_node (thesis 5.1.2, Eq. 5.2): go_to(width, 100 mm/s, 100 N).
@@ -230,6 +232,7 @@ scripted_operator:
   contact_force: 0.05             # ... and the profiles touch (ground-truth contact force above this [N]) ...
   contact_distance: 0.001         # ... or sit within this of the assembled pose [m]
   assembly_give_up: 15.0          # in ASSEMBLY without contact this long, press it anyway (the run then fails) [s]
+  restart_start_delay: 2.0        # a controller back in IDLE mid-task (restarted) gets Start again this much later [s of sim time]
   success_align_mm: 2.0           # success: the final alignment error at most 2 mm and 1 deg (issue #4)
   success_align_deg: 1.0
 

@@ -9,6 +9,7 @@
   <arg name="scenario_file" default="$(find hri_assembly_task)/config/scenarios.yaml" doc="scenario / experiment file"/>
   <arg name="viewer" default="false" doc="open MuJoCo's viewer (needs a display)"/>
   <arg name="config" default="$(find hri_assembly_task)/config/hri_assembly_task.yaml" doc="the package configuration"/>
+  <arg name="calibration" default="true" doc="publish the motion-capture calibration tf (false: a missing calibration, for its test)"/>
 
   <param name="/use_sim_time" value="true"/>
   <rosparam command="load" file="$(arg config)" ns="/hri_assembly_task"/>
@@ -25,5 +26,5 @@
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
     <remap from="joint_states" to="/franka_state_controller/joint_states"/>
   </node>
-  <node pkg="hri_assembly_task" type="mocap_calibration_tf" name="mocap_calibration_tf"/>
+  <node if="$(arg calibration)" pkg="hri_assembly_task" type="mocap_calibration_tf" name="mocap_calibration_tf"/>
 </launch>

@@ -17,6 +17,8 @@
   <arg name="config" default="$(find hri_assembly_task)/config/hri_assembly_task.yaml" doc="every gain, limit, margin and rate"/>
   <arg name="gripper_driver" default="$(eval 'robotiq_rtu' if use_real_robot else 'sim')" doc="gripper_node's driver: sim (franka_sim's 2F-85) or robotiq_rtu (the real one on Modbus RTU)"/>
   <arg name="gripper_port" default="/dev/ttyUSB0" doc="robotiq_rtu: the 2F-85's serial port"/>
+  <arg name="calibration" default="true" doc="franka_sim only: publish the motion-capture calibration tf"/>
+  <arg name="controller_required" default="true" doc="the launch ends when the controller dies; false for the kill_controller fault (run_experiments restarts it)"/>
 
   <param name="/use_sim_time" value="$(eval not use_real_robot)"/>
   <rosparam command="load" file="$(arg config)" ns="hri_assembly_task"/>
@@ -28,9 +30,10 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="viewer" value="$(arg viewer)"/>
     <arg name="config" value="$(arg config)"/>
+    <arg name="calibration" value="$(arg calibration)"/>
   </include>
 
-  <node pkg="hri_assembly_task" type="controller_node" name="controller" output="screen" required="true">
+  <node pkg="hri_assembly_task" type="controller_node" name="controller" output="screen" required="$(arg controller_required)">
     <param name="lockstep" value="$(eval lockstep and not use_real_robot)"/>
     <param name="mode" value="$(arg controller_mode)"/>
   </node>
@@ -47,7 +50,7 @@
   </node>
 
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="recorder"
-        args="-O $(arg record) /hri_assembly_task/data /hri_assembly_task/task_status /franka_sim/ground_truth /franka_state_controller/F_ext /hri_assembly_task/task_command /gripper_node/feedback"/>
+        args="-O $(arg record) /hri_assembly_task/data /hri_assembly_task/task_status /franka_sim/ground_truth /franka_state_controller/F_ext /hri_assembly_task/task_command /gripper_node/feedback /franka_sim/fault"/>
 
   <node if="$(arg gui)" pkg="hri_assembly_task" type="GUI.py" name="gui" output="screen"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find hri_assembly_task)/rviz/hri_assembly_task.rviz"/>

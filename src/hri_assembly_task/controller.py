@@ -508,7 +508,11 @@ class Controller:
         return False
 
     def _recheck(self, held: State) -> None:
-        """Plan the held state's motion again; its job resumes the state when the check passes."""
+        """Plan the held state's motion again; its job resumes the state when the check passes.
+        Toward the person's profile only once they hold it still (a profile being carried back
+        into place is not yet where it will be)."""
+        if held in (State.ALIGNMENT, State.ASSEMBLY) and self.wait_still and not self.human_filter.holding:
+            return
         self._force_recheck = False
         self._last_check_tick = self.tick
         planner = {

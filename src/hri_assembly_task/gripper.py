@@ -111,11 +111,18 @@ class GripperParams:
 
 
 class GripperCommandTracker:
-    """Turns one command into a go_to and judges its completion from the driver's status."""
+    """Turns one command into a go_to and judges its completion from the driver's status.
+
+    Between commands it keeps watching (issue #7): a fault appearing (Robotiq gFLT, an injected
+    gripper_failure) and, after grasp_reached, the object leaving the fingers (object detection
+    lost: the part pulled out or dropped) are reported as gripper_failure, once each.
+    """
 
     def __init__(self, params: GripperParams) -> None:
         self.params = params
         self.command: str | None = None
+        self.holding = False          # the last command was a grasp that reached the part
+        self._fault_reported = False
         self._t0 = 0.0
         self._seen_motion = False
 
@@ -136,12 +143,23 @@ class GripperCommandTracker:
     def start(self, command: str, t: float) -> tuple[float, float, float]:
         """Begin tracking ``command`` at time ``t`` [s]; returns the go_to arguments."""
         goal = self.goal(command)
-        self.command, self._t0, self._seen_motion = command, t, False
+        self.command, self._t0, self._seen_motion, self.holding = command, t, False, False
         return goal
 
     def update(self, status: GripperState | None, t: float) -> str | None:
-        """The feedback once the command completed or failed, else None."""
+        """The feedback once the command completed or failed, else None; between commands,
+        gripper_failure when a fault appears or a grasped part leaves the fingers."""
         if self.command is None:
+            if status is None:
+                return None
+            if not status.fault:
+                self._fault_reported = False
+            if status.fault and not self._fault_reported:
+                self._fault_reported, self.holding = True, False
+                return "gripper_failure"
+            if self.holding and not status.object_detected:
+                self.holding = False
+                return "gripper_failure"
             return None
         p = self.params
         result: str | None = None
@@ -165,4 +183,6 @@ class GripperCommandTracker:
                     result = "gripper_failure"
         if result is not None:
             self.command = None
+            self.holding = result == "grasp_reached"
+            self._fault_reported = result == "gripper_failure" and status is not None and bool(status.fault)
         return result

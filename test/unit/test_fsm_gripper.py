@@ -87,3 +87,24 @@ class TestGripperProtocol:
         t.start("close", 1.0)
         assert t.update(status(40.0, 0.0, moving=True), 3.0) is None
         assert t.update(status(40.0, 0.0, moving=True), 6.5) == "gripper_failure"
+
+
+class TestBetweenCommands:
+    def test_fault_and_lost_part_reported_once(self):
+        """After grasp_reached the tracker keeps watching: the part leaving the fingers (object
+        detection lost) is one gripper_failure; a fault appearing while idle is one more, repeated
+        only after it cleared; an open releases the watch."""
+        tr = GripperCommandTracker(GripperParams())
+        tr.start("grasp", 0.0)
+        assert tr.update(status(30.0, 15.0, moving=True), 0.1) is None
+        assert tr.update(status(20.0, 15.0, obj=True), 0.5) == "grasp_reached"
+        assert tr.update(status(20.0, 15.0, obj=True), 1.0) is None
+        assert tr.update(status(15.0, 15.0), 1.1) == "gripper_failure"
+        assert tr.update(status(15.0, 15.0), 1.2) is None
+        assert tr.update(status(15.0, 15.0, fault="gFLT 0x0E"), 1.3) == "gripper_failure"
+        assert tr.update(status(15.0, 15.0, fault="gFLT 0x0E"), 1.4) is None
+        assert tr.update(status(15.0, 15.0), 1.5) is None
+        assert tr.update(status(15.0, 15.0, fault="gFLT 0x0E"), 1.6) == "gripper_failure"
+        tr.start("open", 2.0)
+        assert tr.update(status(85.0, 85.0), 3.0) == "home_reached"
+        assert tr.update(status(85.0, 85.0), 3.1) is None

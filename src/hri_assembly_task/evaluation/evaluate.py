@@ -12,6 +12,7 @@ from ..metrics import ExperimentMetrics, MetricParams, MetricsError, RunSignals,
 from ..alignment import assembled_relative_pose
 from ..task import Scenario, profiles_from_config
 from .bagio import BagReadError, default_topics, read_run
+from .faults import fault_columns
 from .plots import plot_run
 
 
@@ -47,6 +48,8 @@ def evaluate_bag(
         m = compute_metrics(name, sig, T_asm, JointLimits.from_config(config), MetricParams.from_config(config))
     except (BagReadError, MetricsError) as e:
         return Evaluation(ExperimentMetrics.not_evaluated(name, str(e)), None, None)
+    if scenario is not None and scenario.faults:
+        m.extra.update(fault_columns(bag, scenario, default_topics(config)))
     fig = None
     if figure:
         title = (f"{name}: {'success' if m.success else 'FAILED'}, final state {m.final_state}, "

@@ -26,9 +26,10 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, Sequence
 
 from ..config import load_config
+from .faults import ControllerKiller
 
 
 ANSI = re.compile(r"\x1b\[[0-9;]*m")  # roslaunch colours its errors
@@ -229,12 +230,15 @@ def run_experiment(
     bag: Path,
     log_dir: Path,
     on_state: Callable[[str, float], None] | None = None,
+    runner_faults: Sequence[Mapping[str, Any]] = (),
 ) -> RunResult:
     """Run one experiment through the launch contract and wait for it (at most ``spec.timeout_s``).
 
     ``on_state(state, wall seconds since start)`` is called at every state change seen on the
     status topic. The launch output goes to ``log_dir/roslaunch.log``. A previous bag of the same
-    name is removed first, so a stale bag never passes for a new run.
+    name is removed first, so a stale bag never passes for a new run. ``runner_faults``: the
+    experiment's kill_controller faults (evaluation.faults.ControllerKiller); the launch then gets
+    ``controller_required:=false`` so that it outlives the killed controller.
     """
     for tool in ("roslaunch", "rostopic"):
         if shutil.which(tool) is None:
@@ -252,11 +256,21 @@ def run_experiment(
     port = free_port()
     env = ros_env(port, log_dir)
     t0 = time.monotonic()
-    monitor = StateMonitor(spec.status_topic, env, lambda s: on_state(s, time.monotonic() - t0) if on_state else None)
+    killer = ControllerKiller(runner_faults, env, log_dir / "controller_restarted.log") if runner_faults else None
+
+    def state_seen(s: str) -> None:
+        if killer is not None:
+            killer.on_state(s)
+        if on_state:
+            on_state(s, time.monotonic() - t0)
+
+    monitor = StateMonitor(spec.status_topic, env, state_seen)
     timed_out = interrupted = False
+    cmd = launch_command(spec, scenario_file, scenario, bag, port)
+    if killer is not None:
+        cmd.append("controller_required:=false")
     with open(log, "w", encoding="utf-8") as logf:
-        proc = subprocess.Popen(launch_command(spec, scenario_file, scenario, bag, port), env=env,
-                                stdout=logf, stderr=subprocess.STDOUT, start_new_session=True)
+        proc = subprocess.Popen(cmd, env=env, stdout=logf, stderr=subprocess.STDOUT, start_new_session=True)
         monitor.start()
         try:
             while proc.poll() is None:
@@ -270,6 +284,8 @@ def run_experiment(
             stop_process_group(proc, spec.grace_s)
         finally:
             monitor.stop()
+            if killer is not None:
+                killer.stop()
             if proc.poll() is None:
                 stop_process_group(proc, spec.grace_s)
     return RunResult(proc.returncode, timed_out, interrupted, time.monotonic() - t0, spec.timeout_s,

@@ -6,7 +6,15 @@ into panda_link0 through tf2, the operator's TaskInfo commands and gripper_node'
 publishes the status (TaskInfo), the telemetry (Data), the target pose and the planned path.
 
 In lockstep the simulator says in each sample how many motion-capture frames it had published; the
-node waits until it has received as many before it steps the controller, so a run repeats exactly.
+node waits until it has received as many before it steps the controller, so a run repeats exactly
+(not a controller restarted mid-run, which never saw the earlier frames: it takes what comes).
+
+Safety (issue #7): the frames go to the controller as they came (position and quaternion in the
+motion-capture frame, with the calibration), which validates them in one place
+(safety.mocap_monitor); a calibration missing for ``calibration_timeout`` is shown to the operator
+as an error; the controller's error-recovery requests call /franka_control/error_recovery; in
+simulation the contact force between the profiles (/franka_sim/ground_truth) feeds its force
+monitor alongside the estimated wrench (``~sim_contact_force``).
 """
 
 from __future__ import annotations
@@ -24,13 +32,14 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
+from std_srvs.srv import Trigger
 
-from hri_assembly_task.msg import Data, FrankaState, TaskInfo
+from hri_assembly_task.msg import Data, FrankaState, SimGroundTruth, TaskInfo
 
 from ..controller import Controller, RobotSample
 from ..planning import ThreadPlanner
-from .conversions import (MessageError, column_major_to_se3, fill_task_info, pose_to_se3, se3_to_pose,
-                      spec_from_task_info, transform_to_se3, wrench_from_array)
+from .conversions import (column_major_to_se3, fill_task_info, se3_to_pose, spec_from_task_info, transform_to_se3,
+                          wrench_from_array)
 from .params import node_config
 
 
@@ -55,6 +64,10 @@ class ControllerNode:
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.base_T_mocap: pin.SE3 | None = None
         self._tf_warned = 0.0
+        self.calibration_timeout = float(ros_cfg["calibration_timeout"])
+        self.gripper_connect_wait = float(ros_cfg["gripper_connect_wait"])
+        self._started_wall = time.monotonic()
+        self._recovery_busy = threading.Lock()
 
         self._mocap_cv = threading.Condition()
         self._mocap_queue: list[tuple[float, str, Any]] = []
@@ -75,6 +88,9 @@ class ControllerNode:
         rospy.Subscriber("/hri_assembly_task/task_command", TaskInfo, self._on_command, queue_size=20)
         rospy.Subscriber("/gripper_node/feedback", String, self._on_gripper_feedback, queue_size=20)
         rospy.Subscriber("/gripper_node/handshake", String, self._on_gripper_handshake, queue_size=20)
+        if bool(rospy.get_param("~sim_contact_force", True)):
+            rospy.Subscriber("/franka_sim/ground_truth", SimGroundTruth, self._on_ground_truth, queue_size=5)
+        self._mocap_sync: bool | None = None
 
         self._cmd = JointState(name=self.arm_joints)
         self._last_stamp: rospy.Time | None = None
@@ -111,6 +127,9 @@ class ControllerNode:
     def _on_gripper_feedback(self, msg: String) -> None:
         self.controller.on_gripper_feedback(msg.data)
 
+    def _on_ground_truth(self, msg: SimGroundTruth) -> None:
+        self.controller.on_contact_force(msg.profile_contact_force_n, msg.header.stamp.to_sec())
+
     def _on_mocap(self, msg: PoseStamped, body: str) -> None:
         with self._mocap_cv:
             self._mocap_queue.append((msg.header.stamp.to_sec(), body, msg, time.perf_counter()))
@@ -118,22 +137,34 @@ class ControllerNode:
             self._mocap_cv.notify_all()
 
     def _calibration(self) -> pin.SE3 | None:
-        """panda_link0 <- world, the static calibration chain (thesis 5.1.3), looked up once."""
+        """panda_link0 <- world, the static calibration chain (thesis 5.1.3), looked up once; missing
+        for longer than calibration_timeout (wall), it is an error the operator sees (Start refused)."""
         if self.base_T_mocap is None:
             try:
                 t = self.tf_buffer.lookup_transform(self.base_frame, self.mocap_frame, rospy.Time(0))
                 self.base_T_mocap = transform_to_se3(t.transform)
+                self.controller.set_calibration_error(None)
             except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
                 now = time.monotonic()
-                if now - self._tf_warned > 2.0:
-                    self._tf_warned = now
-                    rospy.logerr("controller_node: no calibration transform %s -> %s on tf: motion-capture "
-                                 "frames are ignored until it is published", self.mocap_frame, self.base_frame)
+                if now - self._started_wall > self.calibration_timeout:
+                    reason = (f"no calibration transform {self.mocap_frame} -> {self.base_frame} on tf (thesis 5.1.3: "
+                              "start mocap_calibration_tf)")
+                    self.controller.set_calibration_error(reason)
+                    if now - self._tf_warned > 5.0:
+                        self._tf_warned = now
+                        rospy.logerr("controller_node: %s; motion-capture frames are ignored until it is published", reason)
         return self.base_T_mocap
 
     def _sync_mocap(self, msg: FrankaState) -> list[tuple[float, str, Any, float]]:
         """The frames to apply before this sample; in lockstep, waits for every frame the simulator sent."""
-        expected = dict(zip(msg.mocap_bodies, msg.mocap_frames)) if self.lockstep else {}
+        if self._mocap_sync is None:
+            # A first sample after the start of the run: this node was (re)started mid-run and never
+            # saw the frames published before it; it cannot count them, so it takes what comes.
+            self._mocap_sync = self.lockstep and msg.header.stamp.to_sec() < 1e-6
+            if self.lockstep and not self._mocap_sync:
+                rospy.logwarn("controller_node: started mid-run (first sample at t = %.3f s): motion-capture "
+                              "frames are not synchronised with the samples", msg.header.stamp.to_sec())
+        expected = dict(zip(msg.mocap_bodies, msg.mocap_frames)) if self._mocap_sync else {}
         deadline = time.monotonic() + self.sync_timeout
         with self._mocap_cv:
             while any(self._mocap_counts.get(b, n) < n for b, n in expected.items() if b in self._mocap_counts):
@@ -147,18 +178,13 @@ class ControllerNode:
         return frames
 
     def _apply_mocap(self, frames: list[tuple[float, str, Any, float]]) -> None:
-        if not frames:
-            return
         base_T_mocap = self._calibration()
-        if base_T_mocap is None:
+        if not frames or base_T_mocap is None:
             return
         for stamp, body, msg, arrival in frames:
-            try:
-                pose = pose_to_se3(msg.pose)
-            except MessageError as e:
-                rospy.logwarn_throttle(1.0, "controller_node: %s frame rejected: %s", body, e)
-                continue
-            self.controller.on_mocap(body, base_T_mocap * pose, stamp)
+            p, o = msg.pose.position, msg.pose.orientation
+            # Validated (NaN, non-unit quaternion, replays, jumps) in the controller's monitor.
+            self.controller.on_mocap_frame(body, (p.x, p.y, p.z), (o.x, o.y, o.z, o.w), stamp, base_T_mocap)
             if self._stats_file and body == "human_profile":
                 self._frame_arrival[self.controller.human_frames] = arrival
 
@@ -192,10 +218,30 @@ class ControllerNode:
         self._sample_count += 1
         if self._sample_count % self.data_every == 0:
             self._publish_data(msg, sample, out)
+        if self.controller.gripper_outbox and self.lockstep:
+            # In lockstep sim time can run well ahead of the wall clock: give a connection to
+            # gripper_node that is still being made (startup, a loaded machine) a moment of wall
+            # time, so the handshake's retries (in sim time) are not spent before it stands.
+            deadline = time.monotonic() + self.gripper_connect_wait
+            while self.pub_gripper.get_num_connections() == 0 and time.monotonic() < deadline and not rospy.is_shutdown():
+                time.sleep(0.01)
         while self.controller.gripper_outbox:
             self.pub_gripper.publish(String(self.controller.gripper_outbox.popleft()))
+        if self.controller.recovery_requests:
+            why = self.controller.recovery_requests.popleft()
+            threading.Thread(target=self._recover, args=(why,), name="recovery", daemon=True).start()
         self._publish_status(on_change_only=True)
         self._publish_plan(msg.header.stamp)
+
+    def _recover(self, why: str) -> None:
+        """franka's ErrorRecovery, asked by the controller (the operator's Start or Reset), off the tick."""
+        with self._recovery_busy:
+            try:
+                rospy.wait_for_service("/franka_control/error_recovery", timeout=2.0)
+                r = rospy.ServiceProxy("/franka_control/error_recovery", Trigger)()
+                rospy.loginfo("controller_node: error recovery (%s): %s", why, r.message)
+            except (rospy.ROSException, rospy.ServiceException) as e:
+                rospy.logerr("controller_node: error recovery (%s) failed: %s", why, e)
 
     def _publish_command(self) -> None:
         try:

@@ -7,7 +7,10 @@ screwing them together. It ends with one line
 
     RESULT success=<true|false> duration_s=<..> align_err_mm=<..> align_err_deg=<..>
 
-and exits 0 on success. The alignment error is the simulator's ground truth of the robot-held
+and exits 0 on success. A controller that comes back in IDLE in the middle of a task (restarted
+after it died: the runner's kill_controller fault) waits for the operator; this one presses Start
+again ``restart_start_delay`` [s] later (the robot must not have moved in between), and the task
+runs anew from where the arm stands. The alignment error is the simulator's ground truth of the robot-held
 profile relative to the person's against the assembled pose (hri_assembly_task.alignment), taken
 when it says "assembly done"; the duration is the thesis' (6.3), over the run up to that moment.
 """
@@ -60,6 +63,7 @@ class ScriptedOperator:
         self.contact_force = float(op["contact_force"])
         self.contact_distance = float(op["contact_distance"])
         self.give_up_after = float(op["assembly_give_up"])
+        self.restart_delay = float(op["restart_start_delay"])
         self.success_mm, self.success_deg = float(op["success_align_mm"]), float(op["success_align_deg"])
         self.robot, self.human = profiles_from_config(cfg)
         self.still = float(cfg["evaluation"]["duration"]["still_velocity"])
@@ -87,6 +91,13 @@ class ScriptedOperator:
     def _on_gt(self, msg: SimGroundTruth) -> None:
         with self._lock:
             self.gt = msg
+
+    @staticmethod
+    def _gripper_node_up() -> bool:
+        try:
+            return any(name == "/gripper_node/handshake" for name, _ in rospy.get_published_topics())
+        except (rospy.ROSException, OSError):
+            return False
 
     def _send(self, command: str) -> None:
         msg = TaskInfo(command=command)
@@ -132,9 +143,11 @@ class ScriptedOperator:
         print(f"scripted operator: task {self.spec.task}, {self.spec.assignment}, hand {self.spec.hand}, "
               f"table side {self.spec.table_side}, T at {self.spec.t_percentage:g} %", flush=True)
         wall0 = time.monotonic()
-        while self.status is None and not rospy.is_shutdown():
+        # A person presses Start once the system is up: the controller's status, and gripper_node
+        # listening (its commands are not latched; on a loaded machine it can come up last).
+        while (self.status is None or not self._gripper_node_up()) and not rospy.is_shutdown():
             if time.monotonic() - wall0 > 120.0:
-                print("scripted operator: no status from the controller within 120 s", flush=True)
+                print("scripted operator: no status from the controller or no gripper_node within 120 s", flush=True)
                 return self._result(False, math.nan, math.nan, math.nan, ())
             time.sleep(0.05)
         started_at, last_state, assembly_t0, done_sent_t = None, None, None, None
@@ -142,6 +155,7 @@ class ScriptedOperator:
         align = (math.nan, math.nan)
         duration = math.nan
         last_start = -1e9
+        restart_at, first_start = -1e9, None
         while not rospy.is_shutdown():
             now = rospy.Time.now().to_sec()
             with self._lock:
@@ -153,11 +167,17 @@ class ScriptedOperator:
                 last_state = state
                 states.append(state)
             if started_at is None:
-                if state in ("IDLE", "DONE") and now - last_start > 1.0:
+                if state in ("IDLE", "DONE") and now - last_start > 1.0 and now >= restart_at:
                     self._send(TaskInfo.CMD_START)
                     last_start = now
                 elif state not in ("IDLE", "DONE", ""):
-                    started_at = now
+                    started_at = now if first_start is None else first_start
+                    first_start = started_at
+            elif state == "IDLE" and done_sent_t is None:
+                # The controller is back in IDLE mid-task: restarted. It waits for the operator.
+                print(f"[{now:8.3f} s] operator: the controller restarted; pressing Start in {self.restart_delay:g} s",
+                      flush=True)
+                started_at, restart_at = None, now + self.restart_delay
             elif state == "ASSEMBLY" and done_sent_t is None:
                 assembly_t0 = assembly_t0 if assembly_t0 is not None else now
                 ready = self._still_for(self.settle_hold) and self._in_contact()
