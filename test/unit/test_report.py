@@ -87,3 +87,15 @@ class TestTable:
         md = table_markdown([m], ThesisTable.from_config(config))
         assert "| exp1 | 1.00 / 2.00 / 3.00 / 4.00 / 5.00 / 6.00 / 7.00 | 1.0 / 40.0 / 2.0 / 15.0 / 1.0 / 1.0 / 0.5 " \
                "| 3.0 / 3.0 / 3.0 / 3.0 / 3.0 / 3.0 / 3.0 |" in md.splitlines()
+
+
+class TestFaultCases:
+    def test_fault_rows_apart_from_the_means(self):
+        """Rows with fault columns are listed under "Fault cases" with their reaction and are not in
+        the other experiments' Mean ± SD (their figures include a hold)."""
+        a, f = row("h_T50", 20.0, 0.001, 0.002, 3.0), row("fault_push_arm", 40.0, 0.002, 0.004, 5.0)
+        f.extra.update(fault_reaction="SAFE_HOLD after 0.012 s: contact", fault_recovered=True, fault_expected=True)
+        md = table_markdown([a, f])
+        others = md.split("## Other experiments")[1].split("## Fault cases")[0]
+        assert "fault_push_arm" not in others and "| Mean ± SD | 20.000 |" in others
+        assert "| fault_push_arm | SAFE_HOLD after 0.012 s: contact | true | true |" in md.split("## Fault cases")[1]

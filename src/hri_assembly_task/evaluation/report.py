@@ -130,11 +130,18 @@ def table_markdown(rows: Sequence[ExperimentMetrics], thesis: ThesisTable | None
            "end of the evaluated window (the robot lets go). Mean ± SD over the successful runs. "
            "Thesis values: hardware, Table 6.1.", ""]
     ours = [m for m in rows if thesis is not None and m.name in thesis.rows]
-    others = [m for m in rows if m not in ours]
+    faults = [m for m in rows if "fault_reaction" in m.extra]
+    others = [m for m in rows if m not in ours and m not in faults]
     if ours:
         out += ["## Table 5.1 experiments beside the thesis' Table 6.1", "", *_table_61(ours, thesis), ""]
     if others:
         out += ["## Other experiments", "", *_table_61(others, None), ""]
+    if faults:
+        # Their figures cover a task with a hold or an error in it: apart from the means above.
+        out += ["## Fault cases", "", "| Exp | reaction | recovered | as expected |", "|---|---|---|---|"]
+        out += [f"| {m.name} | {m.extra['fault_reaction']} | {_cell(m.extra.get('fault_recovered'))} "
+                f"| {_cell(m.extra.get('fault_expected'))} |" for m in faults]
+        out.append("")
     out += ["## All metrics", "",
             "| Exp | success | final state | align [mm] | align [deg] | max contact force [N] | limit violations "
             "| τ_RMS of τ_J (gravity incl.) [Nm] | notes |",
