@@ -4,6 +4,7 @@
        calibration as static tf (world -> panda_base_OptiTrack -> panda_link0). -->
   <arg name="lockstep" default="true" doc="integrate step k only once the command answering sample k arrived (false: real time)"/>
   <arg name="real_time_factor" default="1.0" doc="real time only: sim time per wall time; 0 = as fast as possible"/>
+  <arg name="lockstep_max_rtf" default="0" doc="lockstep only: never run faster than this real-time factor (0 = as fast as the controller answers)"/>
   <arg name="seed" default="-1" doc="RNG seed (noise, occlusion, tremor, drift); -1 = the scenario's"/>
   <arg name="scenario" default="default" doc="name of the start scene in scenario_file"/>
   <arg name="scenario_file" default="$(find hri_assembly_task)/config/scenarios.yaml" doc="scenario / experiment file"/>
@@ -17,6 +18,7 @@
   <node pkg="hri_assembly_task" type="franka_sim_node" name="franka_sim" output="screen" required="true">
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="lockstep_max_rtf" value="$(arg lockstep_max_rtf)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="scenario" value="$(arg scenario)"/>
     <param name="scenario_file" value="$(arg scenario_file)"/>

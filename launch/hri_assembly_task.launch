@@ -7,6 +7,7 @@
   <arg name="rviz" default="$(eval not headless)" doc="RViz with rviz/hri_assembly_task.rviz"/>
   <arg name="viewer" default="false" doc="franka_sim's MuJoCo viewer (needs a display)"/>
   <arg name="lockstep" default="true" doc="franka_sim integrates a step only once the controller answered it (deterministic); false: real time"/>
+  <arg name="lockstep_max_rtf" default="0" doc="lockstep: never faster than this real-time factor (1 for a person at the GUI; 0 = as fast as it goes)"/>
   <arg name="scenario_file" default="$(find hri_assembly_task)/config/scenarios.yaml" doc="scenario / experiment file (docs/interfaces.md)"/>
   <arg name="scenario" default="default" doc="the entry of scenario_file that sets the scene"/>
   <arg name="seed" default="-1" doc="franka_sim's random seed; -1 takes the scenario's"/>
@@ -23,6 +24,7 @@
 
   <include unless="$(arg use_real_robot)" file="$(find hri_assembly_task)/launch/franka_sim.launch">
     <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="lockstep_max_rtf" value="$(arg lockstep_max_rtf)"/>
     <arg name="scenario_file" value="$(arg scenario_file)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="seed" value="$(arg seed)"/>
@@ -49,7 +51,8 @@
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="recorder"
         args="-O $(arg record) /hri_assembly_task/data /hri_assembly_task/task_status /franka_sim/ground_truth /franka_state_controller/F_ext /hri_assembly_task/task_command /gripper_node/feedback"/>
 
-  <node if="$(arg gui)" pkg="hri_assembly_task" type="GUI.py" name="gui" output="screen"/>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find hri_assembly_task)/rviz/hri_assembly_task.rviz"/>
-  <node if="$(arg rviz)" pkg="hri_assembly_task" type="scene_markers" name="scene_markers"/>
+  <include if="$(eval gui or rviz)" file="$(find hri_assembly_task)/launch/operator.launch">
+    <arg name="gui" value="$(arg gui)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+  </include>
 </launch>

@@ -117,6 +117,8 @@ class FrankaSimNode:
         sim_cfg = cfg["franka_sim"]
         self.lockstep = bool(rospy.get_param("~lockstep", sim_cfg.get("lockstep", True)))
         self.rtf_target = float(rospy.get_param("~real_time_factor", sim_cfg.get("real_time_factor", 1.0)))
+        # Lockstep for a person at the GUI: never faster than this real-time factor (0: unpaced).
+        self.lockstep_max_rtf = float(rospy.get_param("~lockstep_max_rtf", 0.0))
         scenario_file = rospy.get_param("~scenario_file", "") or str(package_path("config", "scenarios.yaml"))
         scenario_name = rospy.get_param("~scenario", "default")
         seed = int(rospy.get_param("~seed", -1))
@@ -454,6 +456,12 @@ class FrankaSimNode:
                 cmd, alive = self._wait_lockstep(attached)
                 if alive:
                     attached = True
+                    if self.lockstep_max_rtf > 0.0:
+                        ahead = wall0 + (sim.time_ns - sim0) * 1e-9 / self.lockstep_max_rtf - time.monotonic()
+                        if ahead > 0.0:
+                            time.sleep(ahead)
+                        elif ahead < -self.max_lag_s:
+                            wall0, sim0 = time.monotonic(), sim.time_ns  # behind: no sprint to catch up
                 else:
                     with self.lock:
                         sim.franka.fault(sim.data, "communication_constraints_violation: no command answered "
