@@ -16,8 +16,9 @@ import bench_core  # noqa: E402
 import bench_kinematics  # noqa: E402
 import bench_safety  # noqa: E402
 import bench_sim  # noqa: E402
+import bench_stack  # noqa: E402
 
-BENCHES = [bench_kinematics, bench_core, bench_safety, bench_sim]
+BENCHES = [bench_kinematics, bench_core, bench_safety, bench_sim, bench_stack]
 
 
 def machine() -> str:

@@ -118,7 +118,7 @@ profiles:
 controller:
   dt: 0.001                       # the robot's control period [s] (1 kHz, libfranka)
   mode: impedance                 # impedance (thesis Eq. 3.4) or position (the robot's own joint position controller)
-  planning_delay_ticks: 2         # a planning job's result takes effect this many samples after it was asked [-]
+  planning_delay_ticks: 1         # a planning job's result takes effect this many samples after it was asked [-]
   mocap_max_age: 0.5              # a motion-capture pose older than this is not used to start a motion [s]
   mocap_wait: 2.0                 # a state waits this long for a body motion capture does not see, then ERROR [s]
   gripper_timeout: 6.0            # longest wait for gripper_node's feedback [s]

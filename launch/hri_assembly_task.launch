@@ -15,6 +15,7 @@
   <arg name="operator_timeout" default="120" doc="scripted operator: give up after this many seconds of sim time"/>
   <arg name="record" default="" doc="if set, rosbag path for the signals of thesis 6.1"/>
   <arg name="controller_mode" default="impedance" doc="impedance (thesis Eq. 3.4) or position"/>
+  <arg name="controller_stats" default="" doc="if set, a JSON file the controller writes at shutdown: compute per tick, real-time factor, retarget latency (make bench)"/>
   <arg name="config" default="$(find hri_assembly_task)/config/hri_assembly_task.yaml" doc="every gain, limit, margin and rate"/>
   <arg name="gripper_driver" default="$(eval 'robotiq_rtu' if use_real_robot else 'sim')" doc="gripper_node's driver: sim (franka_sim's 2F-85) or robotiq_rtu (the real one on Modbus RTU)"/>
   <arg name="gripper_port" default="/dev/ttyUSB0" doc="robotiq_rtu: the 2F-85's serial port"/>
@@ -35,6 +36,7 @@
   <node pkg="hri_assembly_task" type="controller_node" name="controller" output="screen" required="true">
     <param name="lockstep" value="$(eval lockstep and not use_real_robot)"/>
     <param name="mode" value="$(arg controller_mode)"/>
+    <param name="stats_file" value="$(arg controller_stats)"/>
   </node>
   <node pkg="hri_assembly_task" type="gripper_node" name="gripper_node" output="screen">
     <param name="driver" value="$(arg gripper_driver)"/>
