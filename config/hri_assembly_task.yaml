@@ -55,6 +55,8 @@ grasp:
 # Target poses of the task's states, thesis 5.2.
 subtasks:
   approach_offset: 0.20         # [m] APPROACH pose above the grasp point along z_world (Algorithm 1)
+  grasp_height: 0.003           # [m] panda_ee (the pads' centre) this far above the profile's axis once grasped, so the
+                                #   fingertips clear the table by 5.5 mm against the end-of-descent overshoot (ours; 0 in the thesis)
   pre_grasp_depth: 0.20         # [m] PRE-GRASP: down along z_world (Algorithm 4)
   lift_height: 0.15             # [m] LIFT: up along z_world (Algorithm 5)
   lift_height_vertical: 0.25    # [m] ... when the robot holds the vertical profile: clearance to turn it upright (ours)
@@ -436,6 +438,9 @@ franka_sim:
     # With a scenario's human_rest, the person presents the profile when the controller's
     # TaskInfo.state is one of these.
     present_on_states: [LIFT, REORIENTATION, ALIGNMENT, ASSEMBLY]
+  # The person screws the profiles together when the operator says so ("assembly done": the
+  # controller then releases): from then on franka_sim welds them at their relative pose.
+  fasten_on_states: [RELEASE]
   ground_truth_rate_hz: 100.0    # /franka_sim/ground_truth [Hz], sim time
   report_period_s: 10.0          # log the real-time factor and step cost this often (wall) [s]
 

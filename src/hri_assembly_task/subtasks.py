@@ -74,11 +74,13 @@ def _check_pose(T: pin.SE3, name: str) -> pin.SE3:
 class GraspInfo:
     """How the robot holds its profile: grasp coordinate x_g [m] and the pick's sign (Eq. 5.1).
 
-    sign = +1 when x_ee = +x_r at the pick, -1 when x_ee = -x_r.
+    sign = +1 when x_ee = +x_r at the pick, -1 when x_ee = -x_r; height [m]: panda_ee above the
+    profile's axis (``subtasks.grasp_height``).
     """
 
     x_g: float
     sign: int
+    height: float = 0.0
 
     def __post_init__(self) -> None:
         if self.sign not in (1, -1):
@@ -91,10 +93,11 @@ class GraspInfo:
         """The grasped profile's pose in panda_ee.
 
         From the pick: x_r = sign x_ee, z_r = -z_ee, hence y_r = -sign y_ee; the profile's centre
-        lies x_g behind the fingertip along x_r, i.e. at -sign x_g along x_ee.
+        lies x_g behind the fingertip along x_r, i.e. at -sign x_g along x_ee, and ``height`` below
+        it, i.e. at +height along z_ee.
         """
         s = float(self.sign)
-        return pin.SE3(np.diag([s, -s, -1.0]), np.array([-s * self.x_g, 0.0, 0.0]))
+        return pin.SE3(np.diag([s, -s, -1.0]), np.array([-s * self.x_g, 0.0, self.height]))
 
 
 @dataclass(frozen=True)
@@ -117,6 +120,7 @@ class SubtaskParams:
     """The ``subtasks`` and ``grasp`` sections of the configuration (units [m], [deg])."""
 
     approach_offset: float = 0.20
+    grasp_height: float = 0.0
     pre_grasp_depth: float = 0.20
     lift_height: float = 0.15
     lift_height_vertical: float = 0.25
@@ -174,7 +178,7 @@ class SubtaskExecutor:
 
         z_ee = -z_world; x_ee = +x_r if the angle between x_ee^start and x_r about z_world is below
         pi/2, else -x_r (so the wrist never turns by more than 90 deg); the position is the grasp point
-        p_r + R_r [x_g, 0, 0]^T raised by ``approach_offset`` [m] along z_world. Listing A.8 also
+        p_r + R_r [x_g, 0, 0]^T raised by ``approach_offset`` (+ ``grasp_height``) [m] along z_world. Listing A.8 also
         subtracts a gripper offset along z_ee: its IK frame was the flange, ours is the fingertip.
 
         x_r is projected onto the table plane so that the frame stays orthonormal for a profile lying
@@ -195,7 +199,8 @@ class SubtaskExecutor:
         sign = 1 if angle_about(ee_start.rotation[:, 0], x_r, _Z) < math.pi / 2 else -1
         R = _frame(sign * x_r, -_Z)
         grasp_point = robot_profile_pose.translation + R_r @ np.array([x_g, 0.0, 0.0])
-        return pin.SE3(R, grasp_point + self.params.approach_offset * _Z), GraspInfo(float(x_g), sign)
+        h = self.params.grasp_height
+        return pin.SE3(R, grasp_point + (self.params.approach_offset + h) * _Z), GraspInfo(float(x_g), sign, h)
 
     # ------------------------------------------------------------------ PRE-GRASP, LIFT (Algorithms 4, 5)
 
@@ -304,8 +309,11 @@ class SubtaskExecutor:
         out = []
         for approach in self.approaches(spec):
             p_align = p_h + off_z * z_h + self._x_offset(spec, approach) * x_h
-            ee = pin.SE3(_frame(x_ee, z_by_approach[approach]), p_align)
-            out.append(AlignCandidate(approach, ee, ee * grasp.ee_T_profile))
+            # Eq. 5.3 places the end-effector on the profile's axis; the profile is where that puts
+            # it, and the end-effector sits the grasp's height off the axis.
+            on_axis = pin.SE3(_frame(x_ee, z_by_approach[approach]), p_align)
+            profile = on_axis * replace(grasp, height=0.0).ee_T_profile
+            out.append(AlignCandidate(approach, profile * grasp.ee_T_profile.inverse(), profile))
         start = ee_start.rotation
         out.sort(key=lambda c: float(np.linalg.norm(pin.log3(start.T @ c.ee_pose.rotation))))
         return out

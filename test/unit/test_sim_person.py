@@ -41,20 +41,22 @@ class TestTremorAndDrift:
             assert 8.0 <= peak <= 12.0
 
     def test_drift_is_bounded(self, config):
-        """Drift alone over 60 s: the profile stays within 2 mm per axis of its pose and 0.5 deg about each axis,
-        never faster than 2 pi f_max A = 1.9 mm/s per axis."""
+        """Drift alone over 60 s: the profile stays within the configured amplitude per axis of its pose
+        and about each axis, and never moves faster than 2 pi f_max A per axis."""
+        person = config["franka_sim"]["person"]
+        amplitude, f_max = person["drift_amplitude_m"], person["drift_band_hz"][1]
         sim = Simulation(person_cfg(config, tremor_rms_m=0.0), seed=4)
         p = sim.person
         poses = [p.profile_pose(int(t * 1e9)) for t in np.arange(0.0, 60.0, 0.01)]
         x = np.array([q.position for q in poses])
         nominal = p.nominal(0)
-        assert np.max(np.abs(x - nominal.position)) <= 0.002 + 1e-9
-        assert np.max(np.abs(x - nominal.position)) > 0.0005   # it does drift
+        assert np.max(np.abs(x - nominal.position)) <= amplitude + 1e-9
+        assert np.max(np.abs(x - nominal.position)) > 0.2 * amplitude   # it does drift
         angles = [np.rad2deg(quat_angle(q.quat, nominal.quat)) for q in poses]
-        assert max(angles) <= np.sqrt(3) * 0.5
+        assert max(angles) <= np.sqrt(3) * person["drift_amplitude_deg"]
         speed = np.abs(np.diff(x, axis=0)) / 0.01
         assert np.max(speed) <= p.drift_max_speed
-        assert p.drift_max_speed == pytest.approx(2 * np.pi * 0.15 * 0.002)
+        assert p.drift_max_speed == pytest.approx(2 * np.pi * f_max * amplitude)
 
 
 class TestMotion:
@@ -120,3 +122,26 @@ class TestCompliance:
         sim.data.xfrc_applied[body] = 0.0
         profile_positions(sim, 1.0)
         assert np.linalg.norm(sim.body_pose(body).position - p0) < 0.001
+
+
+def test_profiles_fastened_when_released():
+    """RELEASE (the operator said the screws are in) welds the profiles at their relative pose: the
+    robot's profile then moves with the person's (it would otherwise fall when the gripper lets go)."""
+    import numpy as np
+
+    from hri_assembly_task.sim.simulation import Simulation
+    from hri_assembly_task.sim.transforms import Pose
+
+    sim = Simulation()
+    rp, hp = sim.scene.profiles["robot_profile"].body, sim.scene.profiles["human_profile"].body
+    before = sim.body_pose(rp).inverse().compose(sim.body_pose(hp))
+    z0 = sim.body_pose(rp).position[2]
+    sim.on_task_state("RELEASE")
+    assert sim.data.eq_active[sim.scene.screws]
+    up = sim.body_pose(hp)
+    sim.set_human_target(Pose(up.position + np.array([0.0, 0.0, 0.05]), up.quat))
+    for _ in range(2000):
+        sim.step(None)
+    after = sim.body_pose(rp).inverse().compose(sim.body_pose(hp))
+    assert np.linalg.norm(after.position - before.position) < 2e-3
+    assert sim.body_pose(rp).position[2] - z0 > 0.02  # lifted with it (the 0.3 m lever tilts the soft grip)

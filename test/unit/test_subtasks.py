@@ -94,11 +94,12 @@ class TestPick:
 
     def test_default_scene(self, ex, ready_ee):
         """From the ready pose (x_ee = (1, -1, 0)/sqrt 2, 45 deg from x_r) Eq. 5.1 keeps x_ee = +x_r:
-        R = [x, -y, -z] of the world, p = (0.45 - 0.075, -0.25, 0.01 + 0.20)."""
+        R = [x, -y, -z] of the world, p = (0.45 - 0.075, -0.25, 0.01 + 0.20 + the grasp height)."""
         pose, grasp = ex.pick_pose(ROBOT_PROFILE, -0.075, ready_ee)
-        assert grasp == GraspInfo(-0.075, 1)
+        h = ex.params.grasp_height
+        assert grasp == GraspInfo(-0.075, 1, h)
         np.testing.assert_allclose(pose.rotation, np.diag([1.0, -1.0, -1.0]), atol=1e-12)
-        np.testing.assert_allclose(pose.translation, [0.375, -0.25, 0.21], atol=1e-12)
+        np.testing.assert_allclose(pose.translation, [0.375, -0.25, 0.21 + h], atol=1e-12)
 
     def test_reversed_profile(self, ex, ready_ee):
         """The profile turned 180 deg about z (x_r = -x_world, 135 deg from x_ee^start): sign -1,
@@ -107,7 +108,7 @@ class TestPick:
         pose, grasp = ex.pick_pose(profile, -0.075, ready_ee)
         assert grasp.sign == -1
         np.testing.assert_allclose(pose.rotation, np.diag([1.0, -1.0, -1.0]), atol=1e-12)
-        np.testing.assert_allclose(pose.translation, [0.525, -0.25, 0.21], atol=1e-12)
+        np.testing.assert_allclose(pose.translation, [0.525, -0.25, 0.21 + ex.params.grasp_height], atol=1e-12)
 
     @pytest.mark.parametrize("yaw_deg,sign", [(-134.0, 1), (44.0, 1), (46.0, -1), (-136.0, -1), (180.0, -1)])
     def test_angle_rule(self, ex, ready_ee, yaw_deg, sign):

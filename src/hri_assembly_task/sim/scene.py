@@ -291,6 +291,12 @@ class Scene:
         hand.add_geom(name="human_hand_geom", type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[0.045, 0.035, 0.05],
                       pos=[0.0, 0.0, -0.03], rgba=[0.9, 0.7, 0.6, 0.6], contype=0, conaffinity=0, group=1)
         hand.add_site(name=HUMAN_HAND)
+        # The screws (the person's part of the task): a weld between the two profiles, made active,
+        # at their relative pose then, once the operator says the assembly is done. Before the
+        # person's grip, which simulation.py reads as the last equality.
+        screws = spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, name="profile_screws", objtype=mujoco.mjtObj.mjOBJ_BODY,
+                                   name1=ROBOT_PROFILE, name2=HUMAN_PROFILE, active=False)
+        screws.solref = [0.002, 1.0]  # as stiff as the contacts: a bolted joint
         weld = spec.add_equality(type=mujoco.mjtEq.mjEQ_WELD, name="human_grip", objtype=mujoco.mjtObj.mjOBJ_BODY,
                                  name1=HUMAN_HAND, name2=HUMAN_PROFILE)
         rel = grip.inverse()
@@ -358,6 +364,7 @@ class Scene:
         self.hand_body = m.body(HUMAN_HAND).id
         self.hand_mocap = int(m.body_mocapid[self.hand_body])
         self.human_weld = m.equality("human_grip").id
+        self.screws = m.equality("profile_screws").id
         self.geom_body = m.geom_bodyid.copy()
 
     def _is_descendant(self, body: int, ancestor: int) -> bool:

@@ -119,6 +119,7 @@ class Simulation:
         self._pushes: list[tuple[str, np.ndarray]] = []
         self._rp = self.scene.profiles[ROBOT_PROFILE]
         self._hp = self.scene.profiles[HUMAN_PROFILE]
+        self.fasten_on_states = frozenset(sim.get("fasten_on_states", ["RELEASE"]))
         self.franka.engage_brakes(self.data)
         self._set_hand(0)
         mujoco.mj_forward(self.model, self.data)
@@ -184,9 +185,28 @@ class Simulation:
         return self.person.carry_to(pose, self.time_ns)
 
     def on_task_state(self, state: str) -> None:
-        """The controller's TaskInfo.state, for the person's presentation and state-triggered faults."""
+        """The controller's TaskInfo.state, for the person's presentation, the screws and
+        state-triggered faults."""
         self.person.on_task_state(state, self.time_ns)
         self.faults.on_task_state(state, self.time_ns)
+        if state in self.fasten_on_states:
+            self.fasten_profiles()
+
+    def fasten_profiles(self) -> None:
+        """The person has screwed the profiles together: weld them at their relative pose now.
+
+        The thesis' operator fastens them with corner brackets before the robot lets go; without
+        this, the released profile would fall off the person's in the simulation.
+        """
+        i = self.scene.screws
+        if self.data.eq_active[i]:
+            return
+        rel = self.body_pose(self._rp.body).inverse().compose(self.body_pose(self._hp.body))
+        self.model.eq_data[i, :] = 0.0
+        self.model.eq_data[i, 3:6] = rel.position
+        self.model.eq_data[i, 6:10] = rel.quat
+        self.model.eq_data[i, 10] = 1.0
+        self.data.eq_active[i] = 1
 
     def inject(self, spec: Mapping[str, Any], start_ns: int | None = None) -> Fault:
         """A run-time fault (the experiment format's entry); starts at ``start_ns`` (now if None or past)."""
