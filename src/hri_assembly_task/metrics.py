@@ -52,6 +52,7 @@ class MetricParams:
     moving average then spans more time;
     window_end_states: entering one of them ends the evaluated window;
     success_state, required_states, failure_states: what a successful run looks like;
+    max_align_mm [mm], max_align_deg [deg]: ... and how well aligned it must end (issue #4);
     profile_symmetry_order: equivalent rotations of the robot-held profile about its own x axis.
     """
 
@@ -64,6 +65,8 @@ class MetricParams:
     required_states: tuple[str, ...] = ("ASSEMBLY",)
     failure_states: tuple[str, ...] = ("ERROR",)
     profile_symmetry_order: int = 4
+    max_align_mm: float = 2.0
+    max_align_deg: float = 1.0
 
     @classmethod
     def from_config(cls, cfg: Mapping[str, Any] | None = None) -> "MetricParams":
@@ -80,6 +83,8 @@ class MetricParams:
             required_states=tuple(ev["required_states"]),
             failure_states=tuple(ev["failure_states"]),
             profile_symmetry_order=int(ev["profile_symmetry_order"]),
+            max_align_mm=float(ev["max_align_mm"]),
+            max_align_deg=float(ev["max_align_deg"]),
         )
         if params.still_velocity <= 0 or params.onset_velocity <= 0 or params.moving_average_samples < 1:
             raise MetricsError("evaluation.duration: velocities must be > 0 and moving_average_samples >= 1")
@@ -571,6 +576,11 @@ def compute_metrics(
         align_mm, align_deg = alignment_error(
             sig.gt_T_robot[k], sig.gt_T_human[k], T_assembled, profile_symmetries(p.profile_symmetry_order)
         )
+
+    if success and np.isfinite(align_mm) and not (align_mm <= p.max_align_mm and align_deg <= p.max_align_deg):
+        # Issue #4: a completed run ends aligned within 2 mm and 1 deg (when ground truth measured it).
+        success = False
+        notes.append(f"alignment {align_mm:.2f} mm / {align_deg:.2f} deg beyond {p.max_align_mm:g} mm / {p.max_align_deg:g} deg")
 
     max_prof = _nanmax(sig.gt_profile_force_max)
     max_arm = _nanmax(sig.gt_arm_force_max)

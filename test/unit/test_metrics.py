@@ -271,3 +271,18 @@ class TestComputeMetrics:
         """A run with nothing to evaluate is a failed row with NaN metrics and the reason."""
         m = ExperimentMetrics.not_evaluated("x", "no bag")
         assert not m.success and m.final_state == "NO_DATA" and np.isnan(m.duration_s) and m.notes == ["no bag"]
+
+
+def test_misaligned_run_is_not_a_success():
+    """A run that reaches DONE but ends 3 mm off the assembled pose is not a success (issue #4: 2 mm, 1 deg)."""
+    import synthetic
+
+    from hri_assembly_task.config import JointLimits, load_config
+    from hri_assembly_task.metrics import MetricParams, compute_metrics
+
+    sig, T_asm, _ = synthetic.synthetic_run()
+    ok = compute_metrics("ok", sig, T_asm, JointLimits.from_config(load_config()), MetricParams(max_align_mm=2.0))
+    tight = compute_metrics("tight", sig, T_asm, JointLimits.from_config(load_config()),
+                            MetricParams(max_align_mm=0.5 * ok.align_err_mm))
+    assert ok.success and not tight.success
+    assert any("alignment" in n for n in tight.notes)
