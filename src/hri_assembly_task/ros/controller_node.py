@@ -59,6 +59,7 @@ class ControllerNode:
         self._mocap_cv = threading.Condition()
         self._mocap_queue: list[tuple[float, str, Any]] = []
         self._mocap_counts: dict[str, int] = {}
+        self._mocap_lost: dict[str, int] | None = None
         self._bodies = list(ros_cfg["mocap_bodies"])
         for body in self._bodies:
             self._mocap_counts[body] = 0
@@ -132,14 +133,25 @@ class ControllerNode:
         return self.base_T_mocap
 
     def _sync_mocap(self, msg: FrankaState) -> list[tuple[float, str, Any, float]]:
-        """The frames to apply before this sample; in lockstep, waits for every frame the simulator sent."""
+        """The frames to apply before this sample; in lockstep, waits for every frame the simulator sent.
+
+        Frames published before this node's subscriptions were connected are lost; the first sample
+        (and any wait that timed out) takes the difference as lost, so later samples do not wait
+        for frames that will never come.
+        """
         expected = dict(zip(msg.mocap_bodies, msg.mocap_frames)) if self.lockstep else {}
+        expected = {b: n for b, n in expected.items() if b in self._mocap_counts}
         deadline = time.monotonic() + self.sync_timeout
         with self._mocap_cv:
-            while any(self._mocap_counts.get(b, n) < n for b, n in expected.items() if b in self._mocap_counts):
+            if self._mocap_lost is None:
+                self._mocap_lost = {b: max(0, n - self._mocap_counts[b]) for b, n in expected.items()}
+            lost = self._mocap_lost
+            while any(self._mocap_counts[b] + lost.get(b, 0) < n for b, n in expected.items()):
                 left = deadline - time.monotonic()
                 if left <= 0:
-                    rospy.logwarn_throttle(5.0, "controller_node: lockstep motion-capture frames late; going on")
+                    rospy.logwarn_throttle(5.0, "controller_node: lockstep motion-capture frames late; counted as lost")
+                    for b, n in expected.items():
+                        lost[b] = max(lost.get(b, 0), n - self._mocap_counts[b])
                     break
                 self._mocap_cv.wait(left)
             frames, self._mocap_queue = self._mocap_queue, []
