@@ -116,7 +116,7 @@ experiments:
     hand: right
     table_side: front
     robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
-    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    robot_profile: {position: [0.45, -0.15, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
     human_profile: {position: [0.55, 0.15, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, -0.7071067811865476]}
     seed: 201
   - name: v_T0_front_right         # T at the middle of the person's profile
@@ -126,8 +126,8 @@ experiments:
     hand: right
     table_side: front
     robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
-    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
-    human_profile: {position: [0.55, 0.05, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, -0.7071067811865476]}
+    robot_profile: {position: [0.45, -0.15, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    human_profile: {position: [0.55, 0.12, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, -0.7071067811865476]}
     seed: 202
   - name: v_T50_front_right        # T halfway to the tip
     task: T
@@ -136,7 +136,7 @@ experiments:
     hand: right
     table_side: front
     robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
-    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    robot_profile: {position: [0.45, -0.15, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
     human_profile: {position: [0.55, 0.10, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, -0.7071067811865476]}
     seed: 203
   - name: v_T80_front_right        # T near the tip
@@ -146,7 +146,7 @@ experiments:
     hand: right
     table_side: front
     robot_start: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483]
-    robot_profile: {position: [0.45, -0.25, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
+    robot_profile: {position: [0.45, -0.15, 0.01], quaternion: [1.0, 0.0, 0.0, 0.0]}
     human_profile: {position: [0.55, 0.13, 0.22], quaternion: [0.7071067811865476, 0.0, 0.0, -0.7071067811865476]}
     seed: 204
   - name: v_L_front_left           # a left-handed operator: x_h = +y (the free end on their right); the robot's profile on the left, clear of the person's

@@ -127,9 +127,11 @@ controller:
   gripper_handshake_timeout: 0.5  # a command not acknowledged on /gripper_node/handshake by then is sent again [s] ...
   gripper_handshake_attempts: 3   # ... this many times in all, then ERROR
   alignment:                      # ALIGNMENT: to a stand-off, then a guarded move into contact (beyond the thesis)
-    standoff: 0.04                # the robot's profile first stops this far from the person's face, along its normal [m]
+    standoff: 0.08                # the robot's profile first stops this far from the person's face, along its normal, clear
+                                  #   of the person's profile however the arm swings there [m] ...
     standoff_tolerance: 0.003     # ... reached when the end-effector is this close to that pose [m]
-    insertion_speed: 0.02         # then closes the gap at this speed [m/s] (well under ISO 10218-1's 0.25 m/s)
+    insertion_max_speed: 0.05     # then closes the gap along the normal as a guarded move: at most this speed [m/s], slowing
+                                  #   to safety.pfl.contact_speed at zero gap (safety.pfl.approach_deceleration)
     preload: 0.0                  # ... to at most this past zero gap [m] (0: Eq. 5.3 exactly, the profiles just touching)
     contact_force: 5.0            # ... or until the external force along the face normal exceeds this [N] ...
     contact_debounce: 0.02        # ... for this long [s]
@@ -353,7 +355,7 @@ franka_sim:
     tolerance: 1.0e-10           # [-]
     cone: elliptic               # elliptic friction cones with impratio > 1 keep a grasp from creeping
     impratio: 100.0              # [-], friction rows 100x stiffer than normal ones: see README "franka_sim"
-    noslip_iterations: 0         # [-]: 5 would cut the rotational creep further, at +7 % step cost
+    noslip_iterations: 5         # [-]: cuts the rotational creep of the grasp (and its sudden slips under a contact far out on the profile), at +7 % step cost
   # Contacts of the profiles and the table [s, -]: MuJoCo solref at its stiffest stable time
   # constant (2 steps), not the default 0.02 s: a resting profile sinks 0.01 mm, not 0.6 mm, and a
   # held one is displaced by 0.2 mm, not 0.7 mm, when it turns vertical (measured, README).

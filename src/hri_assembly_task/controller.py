@@ -30,6 +30,7 @@ from .control import JointImpedanceController
 from .fsm import ACTIVE_STATES, COLLABORATIVE_STATES, State, next_state, progress
 from .kinematics import KinematicsSolver
 from .planning import InlinePlanner
+from .safety.pfl import GuardedApproach, PFLParams
 from .subtasks import GraspInfo, SubtaskExecutor
 from .task import TaskSpec, TaskSpecError, presentation_instruction, profiles_from_config
 from .tracking import PoseFilter
@@ -135,7 +136,7 @@ class Controller:
         a = c["alignment"]
         self.standoff = float(a["standoff"])
         self.standoff_tolerance = float(a["standoff_tolerance"])
-        self.insertion_speed = float(a["insertion_speed"])
+        self.guarded = GuardedApproach(PFLParams.from_config(config), float(a["insertion_max_speed"]))
         self.preload = float(a["preload"])
         self.contact_force = float(a["contact_force"])
         self.contact_debounce = float(a["contact_debounce"])
@@ -577,7 +578,7 @@ class Controller:
 
         Beyond the thesis (which aimed straight at the contact pose): ALIGNMENT first brings the
         robot's profile to a stand-off short of the person's face, along that face's normal z_h,
-        then closes the gap as a guarded move at a low speed, stopping where contact pushes back
+        then closes the gap as a guarded move, slowing to a low speed at contact, stopping where contact pushes back
         (or at a small preload past zero gap). The profiles thus meet end-on at a bounded force
         instead of the free end sweeping into the side of the person's profile.
         """
@@ -615,7 +616,9 @@ class Controller:
             if self._push_ticks * self.dt >= self.contact_debounce:
                 self._insertion = "contact"
             else:
-                self._depth = max(self._depth - self.insertion_speed * self.dt, -self.preload)
+                # A guarded move (safety.pfl.GuardedApproach): fast while far, the contact speed at zero gap.
+                speed = self.guarded.speed_limit(self._depth)
+                self._depth = max(self._depth - speed * self.dt, -self.preload)
                 if self._depth <= -self.preload:
                     self._insertion = "contact"
 

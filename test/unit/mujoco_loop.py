@@ -1,0 +1,85 @@
+"""The whole task in one process: franka_sim's MuJoCo simulation, the Controller, gripper_node's
+protocol on the emulated 2F-85 and the motion capture through the calibration, stepped together
+(what the ROS nodes do, without ROS): real contact physics at test speed."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from hri_assembly_task.controller import Controller, RobotSample
+from hri_assembly_task.gripper import GripperCommandTracker, GripperError, GripperParams
+from hri_assembly_task.sim.franka import Command, CommandKind
+from hri_assembly_task.sim.optitrack import calibration_from_config
+from hri_assembly_task.sim.simulation import Simulation
+from hri_assembly_task.task import Scenario
+
+
+@dataclass
+class MujocoLoop:
+    config: dict
+    scenario: Scenario
+    controller: Controller = field(init=False)
+    sim: Simulation = field(init=False)
+    states: list[str] = field(default_factory=list)
+    contacts: list[tuple[float, str, str, float]] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.sim = Simulation(self.config, self.scenario)
+        self.controller = Controller(self.config)
+        self.gripper = GripperCommandTracker(GripperParams.from_config(self.config))
+        world_base, base_link0 = calibration_from_config(self.config["mocap"])
+        self.link0_T_world = world_base.compose(base_link0).inverse().to_se3()
+        self.bodies = list(self.sim.mocap.bodies)
+
+    @property
+    def t(self) -> float:
+        return self.sim.time_ns * 1e-9
+
+    def step(self) -> None:
+        sim, c = self.sim, self.controller
+        sample, frames = sim.begin_sample()
+        for f in frames:
+            pose = pin.SE3(pin.Quaternion(*f.quat).toRotationMatrix(), f.position.copy())
+            c.on_mocap(self.bodies[f.body], self.link0_T_world * pose, f.stamp_ns * 1e-9)
+        while c.gripper_outbox:
+            cmd = c.gripper_outbox.popleft()
+            c.on_gripper_handshake(cmd)
+            try:
+                sim.gripper.go_to(*self.gripper.start(cmd, self.t))
+            except GripperError:
+                c.on_gripper_feedback("gripper_failure")
+        fb = self.gripper.update(sim.gripper.status(), self.t)
+        if fb is not None:
+            c.on_gripper_feedback(fb)
+        T = sample.O_T_EE
+        out = c.update(RobotSample(self.t, sample.q.copy(), sample.dq.copy(), sample.tau_J.copy(),
+                                   pin.SE3(T[:3, :3].copy(), T[:3, 3].copy()), sample.O_F_ext.copy()))
+        sim.advance(Command(CommandKind.EFFORT, sim.time_ns, out.tau))
+        if not self.states or self.states[-1] != c.state.value:
+            self.states.append(c.state.value)
+
+    def record_contacts(self, threshold: float = 5.0) -> None:
+        """The contacts of the last step pushing harder than ``threshold`` [N], as (t, geom, geom, N)."""
+        m, d = self.sim.model, self.sim.data
+        f = np.zeros(6)
+        for i in range(d.ncon):
+            con = d.contact[i]
+            mujoco.mj_contactForce(m, d, i, f)
+            if abs(f[0]) > threshold:
+                self.contacts.append((self.t, m.geom(con.geom1).name, m.geom(con.geom2).name, float(abs(f[0]))))
+
+    def run_until(self, state: str, timeout: float, watch_contacts: float | None = None) -> bool:
+        end = self.t + timeout
+        while self.t < end:
+            self.step()
+            if watch_contacts is not None:
+                self.record_contacts(watch_contacts)
+            if self.controller.state.value == state:
+                return True
+            if self.controller.state.value == "ERROR":
+                return False
+        return False

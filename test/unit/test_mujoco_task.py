@@ -1,0 +1,46 @@
+"""Every experiment of config/experiments.yaml, start to ASSEMBLY, on franka_sim's MuJoCo physics in
+one process (test/unit/mujoco_loop.py: the Controller, the emulated 2F-85 and motion capture,
+without ROS): the task completes aligned within issue #4's 2 mm / 1 deg, no joint limit is
+exceeded, and nothing but the fingers on the held profile presses harder than the PFL threshold."""
+
+import numpy as np
+import pytest
+
+from mujoco_loop import MujocoLoop
+from hri_assembly_task.alignment import alignment_error
+from hri_assembly_task.config import JointLimits, load_config
+from hri_assembly_task.task import load_scenarios, profiles_from_config
+
+CONFIG = load_config()
+SCENARIOS = load_scenarios("config/experiments.yaml")
+
+
+@pytest.mark.parametrize("scenario", SCENARIOS, ids=[s.name for s in SCENARIOS])
+def test_experiment_reaches_assembly(scenario):
+    loop = MujocoLoop(CONFIG, scenario)
+    limits = JointLimits.from_config(CONFIG)
+    for _ in range(10):
+        loop.step()
+    loop.controller.command("start", scenario.spec)
+    worst = np.zeros(7)
+    end = loop.t + 40.0
+    while loop.t < end and loop.controller.state.value not in ("ASSEMBLY", "ERROR"):
+        loop.step()
+        loop.record_contacts(5.0)
+        q = loop.sim.data.qpos[loop.sim.scene.arm_dofs]
+        worst = np.maximum(worst, np.maximum(limits.q_min - q, q - limits.q_max))
+    assert loop.controller.state.value == "ASSEMBLY", (loop.states, loop.controller.alert)
+    for _ in range(1000):  # a second in contact
+        loop.step()
+        loop.record_contacts(5.0)
+    robot, human = profiles_from_config(CONFIG)
+    gt = loop.sim.ground_truth()
+    mm, deg = alignment_error(gt.human_profile.to_se3(), gt.robot_profile.to_se3(), scenario.spec, robot, human)
+    assert mm <= 2.0 and deg <= 1.0, (mm, deg)
+    assert np.all(worst <= 1e-3), worst
+    threshold = CONFIG["safety"]["pfl"]["force_threshold"]
+    # The fingers' pads squeeze the held profile (100 N, Eq. 5.2) and the profile rests on the table
+    # until lifted: those are meant; anything else is an unwanted push.
+    meant = {"table", "robot_profile_bar", "robot_profile_marker_base"}
+    pushes = [(g1, g2, f) for _, g1, g2, f in loop.contacts if "pad" not in g1 + g2 and not {g1, g2} <= meant]
+    assert max((f for *_, f in pushes), default=0.0) < threshold, pushes[:3]
