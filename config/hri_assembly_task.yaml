@@ -43,7 +43,8 @@ kinematics:
     posture_iterations: 15          # iterations of the posture phase after convergence [-]
     restarts: 12                    # extra attempts from random postures when the seed fails [-]
     restart_seed: 0                 # RNG seed of those postures, so IK is deterministic
-    limit_margin: 0.0               # keep this far inside the position limits [rad]
+    limit_margin: 0.03              # keep this far inside the position limits [rad]: impedance tracking overshoots a
+                                    #   desired joint at its limit, and the robot stops on the limit (ours)
 
 # Grasp coordinate along the robot-held profile, thesis 3.2 (Eq. 3.1-3.3) and Algorithm 2.
 grasp:

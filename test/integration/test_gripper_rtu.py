@@ -37,7 +37,9 @@ class TestGripperNodeRtu(unittest.TestCase):
         ]
         cls.command = rospy.Publisher("/gripper_node/command", String, queue_size=10)
         cls.node = subprocess.Popen(["rosrun", "hri_assembly_task", "gripper_node", "__name:=gripper_node",
-                                     "_driver:=robotiq_rtu", f"_port:={cls.emulator.port}"])
+                                     "_driver:=robotiq_rtu", f"_port:={cls.emulator.port}",
+                                     # the emulator is a thread of this test: give it time on a loaded machine
+                                     "_response_timeout_s:=0.5"])
 
     @classmethod
     def tearDownClass(cls) -> None:

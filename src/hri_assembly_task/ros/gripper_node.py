@@ -54,8 +54,9 @@ class SimGripperDriver(GripperDriver):
 
 
 def robotiq_rtu_driver(cfg: Mapping[str, Any]) -> GripperDriver:
-    """The real 2F-85 on the serial port ~port (~baud, ~slave_id), activated."""
-    section = cfg["robotiq_rtu"]
+    """The real 2F-85 on the serial port ~port (~baud, ~slave_id, ~response_timeout_s), activated."""
+    section = dict(cfg["robotiq_rtu"])
+    section["response_timeout_s"] = float(rospy.get_param("~response_timeout_s", section["response_timeout_s"]))
     return RobotiqRtuDriver.from_config(section, port=str(rospy.get_param("~port", section["port"])),
                                         baud=int(rospy.get_param("~baud", section["baud"])),
                                         slave_id=int(rospy.get_param("~slave_id", section["slave_id"])))
