@@ -43,7 +43,8 @@ kinematics:
     posture_iterations: 15          # iterations of the posture phase after convergence [-]
     restarts: 12                    # extra attempts from random postures when the seed fails [-]
     restart_seed: 0                 # RNG seed of those postures, so IK is deterministic
-    limit_margin: 0.0               # keep this far inside the position limits [rad]
+    limit_margin: 0.03              # keep this far inside the position limits [rad]: impedance tracking overshoots a
+                                    #   desired joint at its limit, and the robot stops on the limit (ours)
 
 # Grasp coordinate along the robot-held profile, thesis 3.2 (Eq. 3.1-3.3) and Algorithm 2.
 grasp:
@@ -55,6 +56,8 @@ grasp:
 # Target poses of the task's states, thesis 5.2.
 subtasks:
   approach_offset: 0.20         # [m] APPROACH pose above the grasp point along z_world (Algorithm 1)
+  grasp_height: 0.003           # [m] panda_ee (the pads' centre) this far above the profile's axis once grasped, so the
+                                #   fingertips clear the table by 5.5 mm against the end-of-descent overshoot (ours; 0 in the thesis)
   pre_grasp_depth: 0.20         # [m] PRE-GRASP: down along z_world (Algorithm 4)
   lift_height: 0.15             # [m] LIFT: up along z_world (Algorithm 5)
   lift_height_vertical: 0.25    # [m] ... when the robot holds the vertical profile: clearance to turn it upright (ours)
@@ -126,18 +129,20 @@ profiles:
 controller:
   dt: 0.001                       # the robot's control period [s] (1 kHz, libfranka)
   mode: impedance                 # impedance (thesis Eq. 3.4) or position (the robot's own joint position controller)
-  planning_delay_ticks: 2         # a planning job's result takes effect this many samples after it was asked [-]
+  planning_delay_ticks: 1         # a planning job's result takes effect this many samples after it was asked [-]
   mocap_max_age: 0.5              # a motion-capture pose older than this is not used to start a motion [s]
   mocap_wait: 2.0                 # a state waits this long for a body motion capture does not see, then ERROR [s]
   gripper_timeout: 6.0            # longest wait for gripper_node's feedback [s]
   gripper_handshake_timeout: 0.5  # a command not acknowledged on /gripper_node/handshake by then is sent again [s] ...
   gripper_handshake_attempts: 3   # ... this many times in all, then ERROR
   alignment:                      # ALIGNMENT: to a stand-off, then a guarded move into contact (beyond the thesis)
-    standoff: 0.04                # the robot's profile first stops this far from the person's face, along its normal [m]
+    standoff: 0.08                # the robot's profile first stops this far from the person's face, along its normal, clear
+                                  #   of the person's profile however the arm swings there [m] ...
     standoff_tolerance: 0.003     # ... reached when the end-effector is this close to that pose [m]
     via_distances: [0.10, 0.20]   # when the way to the stand-off fails the feasibility check (the held profile would cross the person's), through the stand-off moved this much further back along z_h, the first that passes [m] (ours)
     wait_still: true              # plan the alignment only once the person holds the profile still (tracking.PoseFilter.holding)
-    insertion_speed: 0.04         # then closes the gap as a guarded move (safety.pfl.GuardedApproach): this fast far from contact, slowing to safety.pfl.contact_speed (0.02 m/s) at zero gap [m/s] (well under ISO 10218-1's 0.25 m/s)
+    insertion_max_speed: 0.05     # then closes the gap along the normal as a guarded move: at most this speed [m/s], slowing
+                                  #   to safety.pfl.contact_speed at zero gap (safety.pfl.approach_deceleration)
     preload: 0.0                  # ... to at most this past zero gap [m] (0: Eq. 5.3 exactly, the profiles just touching)
     contact_force: 5.0            # ... until the external force along the face normal exceeds this [N] (the guarded move's contact) ...
     contact_debounce: 0.02        # ... for this long [s]
@@ -198,7 +203,9 @@ evaluation:
   window_end_states: [RELEASE, RETREAT, DONE]
   success_state: DONE              # a run succeeds when it ends here ...
   required_states: [ASSEMBLY]      # ... having passed through these ...
-  failure_states: [ERROR]          # ... and never entered these
+  failure_states: [ERROR]          # ... and never entered these, ...
+  max_align_mm: 2.0                # ... ending aligned within this [mm] ...
+  max_align_deg: 1.0               # ... and this [deg] (issue #4)
   # The profile is a square 20 x 20 mm extrusion with four identical grooved faces (thesis 5.1.1):
   # rotations of the robot-held profile by k * 90 deg about its own x axis give the same assembly.
   profile_symmetry_order: 4
@@ -373,7 +380,7 @@ franka_sim:
     tolerance: 1.0e-10           # [-]
     cone: elliptic               # elliptic friction cones with impratio > 1 keep a grasp from creeping
     impratio: 100.0              # [-], friction rows 100x stiffer than normal ones: see README "franka_sim"
-    noslip_iterations: 0         # [-]: 5 would cut the rotational creep further, at +7 % step cost
+    noslip_iterations: 5         # [-]: cuts the rotational creep of the grasp (and its sudden slips under a contact far out on the profile), at +7 % step cost
   # Contacts of the profiles and the table [s, -]: MuJoCo solref at its stiffest stable time
   # constant (2 steps), not the default 0.02 s: a resting profile sinks 0.01 mm, not 0.6 mm, and a
   # held one is displaced by 0.2 mm, not 0.7 mm, when it turns vertical (measured, README).
@@ -460,6 +467,9 @@ franka_sim:
     # With a scenario's human_rest, the person presents the profile when the controller's
     # TaskInfo.state is one of these.
     present_on_states: [LIFT, REORIENTATION, ALIGNMENT, ASSEMBLY]
+  # The person screws the profiles together when the operator says so ("assembly done": the
+  # controller then releases): from then on franka_sim welds them at their relative pose.
+  fasten_on_states: [RELEASE]
   ground_truth_rate_hz: 100.0    # /franka_sim/ground_truth [Hz], sim time
   report_period_s: 10.0          # log the real-time factor and step cost this often (wall) [s]
 

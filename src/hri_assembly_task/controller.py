@@ -239,7 +239,7 @@ class Controller:
         self.mocap_monitor = MocapMonitor.from_config(config, TRACKED_BODIES)
         pfl = PFLParams.from_config(config)
         self.force_monitor = ForceMonitor(pfl)
-        self.guarded = GuardedApproach(pfl, float(a["insertion_speed"]), float(a["contact_force"]),
+        self.guarded = GuardedApproach(pfl, float(a["insertion_max_speed"]), float(a["contact_force"]),
                                        float(a["contact_debounce"]))
         self.ssm = SpeedSeparationMonitor(self.kin, config, self.robot_geom, self.human_geom)
         self.ssm_every = max(1, int(round(self.sup.ssm_period / self.dt)))
@@ -1168,7 +1168,9 @@ class Controller:
             if self.guarded.contact(push if np.isfinite(push) else 0.0, self.dt):
                 self._insertion = "contact"
             else:
-                self._depth = max(self._depth - self.guarded.speed_limit(self._depth) * self.dt, -self.preload)
+                # A guarded move (safety.pfl.GuardedApproach): fast while far, the contact speed at zero gap.
+                speed = self.guarded.speed_limit(self._depth)
+                self._depth = max(self._depth - speed * self.dt, -self.preload)
                 if self._depth <= -self.preload:
                     self._insertion = "contact"
 

@@ -7,7 +7,8 @@ publishes the status (TaskInfo), the telemetry (Data), the target pose and the p
 
 In lockstep the simulator says in each sample how many motion-capture frames it had published; the
 node waits until it has received as many before it steps the controller, so a run repeats exactly
-(not a controller restarted mid-run, which never saw the earlier frames: it takes what comes).
+(frames it cannot have received, published before it subscribed, e.g. a controller restarted
+mid-run, are counted as lost).
 
 Safety (issue #7): the frames go to the controller as they came (position and quaternion in the
 motion-capture frame, with the calibration), which validates them in one place
@@ -72,6 +73,7 @@ class ControllerNode:
         self._mocap_cv = threading.Condition()
         self._mocap_queue: list[tuple[float, str, Any]] = []
         self._mocap_counts: dict[str, int] = {}
+        self._mocap_lost: dict[str, int] | None = None
         self._bodies = list(ros_cfg["mocap_bodies"])
         for body in self._bodies:
             self._mocap_counts[body] = 0
@@ -90,7 +92,6 @@ class ControllerNode:
         rospy.Subscriber("/gripper_node/handshake", String, self._on_gripper_handshake, queue_size=20)
         if bool(rospy.get_param("~sim_contact_force", True)):
             rospy.Subscriber("/franka_sim/ground_truth", SimGroundTruth, self._on_ground_truth, queue_size=5)
-        self._mocap_sync: bool | None = None
 
         self._cmd = JointState(name=self.arm_joints)
         self._last_stamp: rospy.Time | None = None
@@ -156,21 +157,25 @@ class ControllerNode:
         return self.base_T_mocap
 
     def _sync_mocap(self, msg: FrankaState) -> list[tuple[float, str, Any, float]]:
-        """The frames to apply before this sample; in lockstep, waits for every frame the simulator sent."""
-        if self._mocap_sync is None:
-            # A first sample after the start of the run: this node was (re)started mid-run and never
-            # saw the frames published before it; it cannot count them, so it takes what comes.
-            self._mocap_sync = self.lockstep and msg.header.stamp.to_sec() < 1e-6
-            if self.lockstep and not self._mocap_sync:
-                rospy.logwarn("controller_node: started mid-run (first sample at t = %.3f s): motion-capture "
-                              "frames are not synchronised with the samples", msg.header.stamp.to_sec())
-        expected = dict(zip(msg.mocap_bodies, msg.mocap_frames)) if self._mocap_sync else {}
+        """The frames to apply before this sample; in lockstep, waits for every frame the simulator sent.
+
+        Frames published before this node's subscriptions were connected are lost; the first sample
+        (and any wait that timed out) takes the difference as lost, so later samples do not wait
+        for frames that will never come.
+        """
+        expected = dict(zip(msg.mocap_bodies, msg.mocap_frames)) if self.lockstep else {}
+        expected = {b: n for b, n in expected.items() if b in self._mocap_counts}
         deadline = time.monotonic() + self.sync_timeout
         with self._mocap_cv:
-            while any(self._mocap_counts.get(b, n) < n for b, n in expected.items() if b in self._mocap_counts):
+            if self._mocap_lost is None:
+                self._mocap_lost = {b: max(0, n - self._mocap_counts[b]) for b, n in expected.items()}
+            lost = self._mocap_lost
+            while any(self._mocap_counts[b] + lost.get(b, 0) < n for b, n in expected.items()):
                 left = deadline - time.monotonic()
                 if left <= 0:
-                    rospy.logwarn_throttle(5.0, "controller_node: lockstep motion-capture frames late; going on")
+                    rospy.logwarn_throttle(5.0, "controller_node: lockstep motion-capture frames late; counted as lost")
+                    for b, n in expected.items():
+                        lost[b] = max(lost.get(b, 0), n - self._mocap_counts[b])
                     break
                 self._mocap_cv.wait(left)
             frames, self._mocap_queue = self._mocap_queue, []
