@@ -1,4 +1,4 @@
-"""Every experiment of config/experiments.yaml, start to ASSEMBLY, on franka_sim's MuJoCo physics in
+"""Every experiment of config/experiments.yaml, start to ASSEMBLY and on to DONE, on franka_sim's MuJoCo physics in
 one process (test/unit/mujoco_loop.py: the Controller, the emulated 2F-85 and motion capture,
 without ROS): the task completes aligned within issue #4's 2 mm / 1 deg without a safe hold (no
 false positive of the safety layer), no joint limit is exceeded, and nothing but the fingers on
@@ -46,3 +46,7 @@ def test_experiment_reaches_assembly(scenario):
     meant = {"table", "robot_profile_bar", "robot_profile_marker_base"}
     pushes = [(g1, g2, f) for _, g1, g2, f in loop.contacts if "pad" not in g1 + g2 and not {g1, g2} <= meant]
     assert max((f for *_, f in pushes), default=0.0) < threshold, pushes[:3]
+    # "Assembly done": RELEASE and RETREAT (whose straight lines are checked too) to DONE, still no hold.
+    loop.controller.command("assembly_done")
+    assert loop.run_until("DONE", 10.0), (loop.states, loop.controller.alert)
+    assert "SAFE_HOLD" not in loop.states, (loop.states, loop.controller.alert)

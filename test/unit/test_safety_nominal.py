@@ -1,9 +1,10 @@
-"""Every nominal scene of config/scenarios.yaml and config/experiments.yaml (those without faults)
-runs to DONE in closed loop with the whole safety layer on and no safe hold: no false positive of
-the feasibility check, the motion-capture monitor, PFL or SSM (whose slow-downs are allowed), within
-Table 4.1. The person is franka_sim's (human_rest, presentation, tremor, drift). The same checks
-catch the true faults of test_controller_safety.py (a profile across the path, an unreachable
-person, a push, a hand on the way, lost or corrupt motion capture)."""
+"""Every scene of config/scenarios.yaml (franka_sim's start scenes) runs to DONE in closed loop with
+the whole safety layer on and no safe hold: no false positive of the feasibility check, the
+motion-capture monitor, PFL or SSM (whose slow-downs are allowed), within Table 4.1. The person is
+franka_sim's (human_rest, presentation, tremor, drift). The experiments of config/experiments.yaml
+do the same on MuJoCo (test_mujoco_task.py). The same checks catch the true faults of
+test_controller_safety.py (a profile across the path, an unreachable person, a push, a hand on the
+way, lost or corrupt motion capture)."""
 
 import numpy as np
 import pytest
@@ -14,7 +15,7 @@ from hri_assembly_task.controller import Controller
 from hri_assembly_task.task import load_scenarios
 from test_controller import check_limits
 
-NOMINAL = [s for f in ("config/scenarios.yaml", "config/experiments.yaml") for s in load_scenarios(f) if not s.faults]
+NOMINAL = [s for s in load_scenarios("config/scenarios.yaml") if not s.faults]
 
 
 @pytest.mark.parametrize("scenario", NOMINAL, ids=[s.name for s in NOMINAL])
