@@ -171,6 +171,7 @@ gripper:
   tolerance_mm: 1.0               # "the current opening matches the goal within 1 mm" (5.1.2)
   grasp_tolerance_mm: 2.0         # a stall within this of the profile width is a grasp of the profile
   timeout_s: 5.0
+  object_lost_s: 0.08             # after grasp_reached, no object detected this long: the part left the fingers, gripper_failure (issue #7; the firmware re-stalls on a part within its 20 ms stall time) [s]
 gripper_node:
   rate: 100.0                     # feedback polling [Hz]
 

@@ -101,6 +101,7 @@ class GripperParams:
     tolerance_mm: float = 1.0
     grasp_tolerance_mm: float = 2.0
     timeout_s: float = 5.0
+    object_lost_s: float = 0.08
 
     @classmethod
     def from_config(cls, cfg: Mapping[str, Any]) -> "GripperParams":
@@ -115,7 +116,8 @@ class GripperCommandTracker:
 
     Between commands it keeps watching (issue #7): a fault appearing (Robotiq gFLT, an injected
     gripper_failure) and, after grasp_reached, the object leaving the fingers (object detection
-    lost: the part pulled out or dropped) are reported as gripper_failure, once each.
+    lost for ``object_lost_s``: the part pulled out or dropped) are reported as gripper_failure,
+    once each.
     """
 
     def __init__(self, params: GripperParams) -> None:
@@ -123,6 +125,7 @@ class GripperCommandTracker:
         self.command: str | None = None
         self.holding = False          # the last command was a grasp that reached the part
         self._fault_reported = False
+        self._lost_since: float | None = None
         self._t0 = 0.0
         self._seen_motion = False
 
@@ -158,8 +161,14 @@ class GripperCommandTracker:
                 self._fault_reported, self.holding = True, False
                 return "gripper_failure"
             if self.holding and not status.object_detected:
-                self.holding = False
-                return "gripper_failure"
+                # Lost for object_lost_s: a pad that slips off for a moment re-stalls on the part
+                # (the firmware's stall time) without the part having left.
+                self._lost_since = t if self._lost_since is None else self._lost_since
+                if t - self._lost_since >= self.params.object_lost_s:
+                    self.holding, self._lost_since = False, None
+                    return "gripper_failure"
+            else:
+                self._lost_since = None
             return None
         p = self.params
         result: str | None = None

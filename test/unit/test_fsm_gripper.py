@@ -92,14 +92,18 @@ class TestGripperProtocol:
 class TestBetweenCommands:
     def test_fault_and_lost_part_reported_once(self):
         """After grasp_reached the tracker keeps watching: the part leaving the fingers (object
-        detection lost) is one gripper_failure; a fault appearing while idle is one more, repeated
-        only after it cleared; an open releases the watch."""
+        detection lost for object_lost_s, not a 30 ms slip of a pad) is one gripper_failure; a fault
+        appearing while idle is one more, repeated only after it cleared; an open releases the watch."""
         tr = GripperCommandTracker(GripperParams())
         tr.start("grasp", 0.0)
         assert tr.update(status(30.0, 15.0, moving=True), 0.1) is None
         assert tr.update(status(20.0, 15.0, obj=True), 0.5) == "grasp_reached"
         assert tr.update(status(20.0, 15.0, obj=True), 1.0) is None
-        assert tr.update(status(15.0, 15.0), 1.1) == "gripper_failure"
+        assert tr.update(status(19.0, 15.0, moving=True), 1.01) is None     # a pad slipped off for 30 ms
+        assert tr.update(status(20.0, 15.0, obj=True), 1.04) is None
+        assert tr.update(status(15.0, 15.0), 1.05) is None
+        assert tr.update(status(15.0, 15.0), 1.1) is None
+        assert tr.update(status(15.0, 15.0), 1.14) == "gripper_failure"     # gone for object_lost_s
         assert tr.update(status(15.0, 15.0), 1.2) is None
         assert tr.update(status(15.0, 15.0, fault="gFLT 0x0E"), 1.3) == "gripper_failure"
         assert tr.update(status(15.0, 15.0, fault="gFLT 0x0E"), 1.4) is None

@@ -89,7 +89,7 @@ class ControllerNode:
         self.pub_gripper = rospy.Publisher("/gripper_node/command", String, queue_size=10, latch=False)
         rospy.Subscriber("/hri_assembly_task/task_command", TaskInfo, self._on_command, queue_size=20)
         rospy.Subscriber("/gripper_node/feedback", String, self._on_gripper_feedback, queue_size=20)
-        rospy.Subscriber("/gripper_node/handshake", String, self._on_gripper_handshake, queue_size=20)
+        self.sub_handshake = rospy.Subscriber("/gripper_node/handshake", String, self._on_gripper_handshake, queue_size=20)
         if bool(rospy.get_param("~sim_contact_force", True)):
             rospy.Subscriber("/franka_sim/ground_truth", SimGroundTruth, self._on_ground_truth, queue_size=5)
 
@@ -224,11 +224,13 @@ class ControllerNode:
         if self._sample_count % self.data_every == 0:
             self._publish_data(msg, sample, out)
         if self.controller.gripper_outbox and self.lockstep:
-            # In lockstep sim time can run well ahead of the wall clock: give a connection to
-            # gripper_node that is still being made (startup, a loaded machine) a moment of wall
-            # time, so the handshake's retries (in sim time) are not spent before it stands.
+            # In lockstep sim time can run well ahead of the wall clock: give the connections to
+            # gripper_node that are still being made (commands out, handshakes back; startup, a
+            # loaded machine) a moment of wall time, so the handshake's retries (in sim time) are
+            # not spent before they stand.
             deadline = time.monotonic() + self.gripper_connect_wait
-            while self.pub_gripper.get_num_connections() == 0 and time.monotonic() < deadline and not rospy.is_shutdown():
+            while (self.pub_gripper.get_num_connections() == 0 or self.sub_handshake.get_num_connections() == 0) \
+                    and time.monotonic() < deadline and not rospy.is_shutdown():
                 time.sleep(0.01)
         while self.controller.gripper_outbox:
             self.pub_gripper.publish(String(self.controller.gripper_outbox.popleft()))
