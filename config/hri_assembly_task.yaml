@@ -88,6 +88,14 @@ trajectory:
     path_tolerance_angle: 1.0e-3  # [rad] ... or farther off the slerp (ours; the IK's 1e-3 rad)
     max_retries: 4                # [-] slow-downs tried when a joint limit is exceeded
     retry_margin: 0.9             # [-] each slow-down aims 10 % under the limit that was exceeded
+  # Slowing a running segment down along its path (speed and separation monitoring, issue #7;
+  # JointTrajectory.set_speed_scale): while the time scale s changes, every joint's acceleration
+  # p'' s^2 + p' s' stays within acceleration_fraction of Table 4.1's ddq_max (a stop along the path
+  # brakes with it, like JointTrajectory.stop), and the scale's part of the jerk, |p'| s'', within
+  # jerk_fraction of dddq_max (the segments' own jerk is jerk_scale = 0.05 of it).
+  speed_scaling:
+    acceleration_fraction: 0.95   # [-] 5 % for the bounds changing within a sample (ours)
+    jerk_fraction: 0.5            # [-] (ours)
 
 # Filter on the tracked human-held profile (tracking.PoseFilter). Tremor 6-12 Hz, 50-200 um RMS;
 # OptiTrack jitter ~0.05 mm (docs: reference.md). A Butterworth (zeta = 1/sqrt(2)) at 2.2 Hz
@@ -131,10 +139,12 @@ controller:
     standoff: 0.08                # the robot's profile first stops this far from the person's face, along its normal, clear
                                   #   of the person's profile however the arm swings there [m] ...
     standoff_tolerance: 0.003     # ... reached when the end-effector is this close to that pose [m]
+    via_distances: [0.10, 0.20]   # when the way to the stand-off fails the feasibility check (the held profile would cross the person's), through the stand-off moved this much further back along z_h, the first that passes [m] (ours)
+    wait_still: true              # plan the alignment only once the person holds the profile still (tracking.PoseFilter.holding)
     insertion_max_speed: 0.05     # then closes the gap along the normal as a guarded move: at most this speed [m/s], slowing
                                   #   to safety.pfl.contact_speed at zero gap (safety.pfl.approach_deceleration)
     preload: 0.0                  # ... to at most this past zero gap [m] (0: Eq. 5.3 exactly, the profiles just touching)
-    contact_force: 5.0            # ... or until the external force along the face normal exceeds this [N] ...
+    contact_force: 5.0            # ... until the external force along the face normal exceeds this [N] (the guarded move's contact) ...
     contact_debounce: 0.02        # ... for this long [s]
   grasp_check:                    # the held profile as motion capture sees it must be this close to the planned grasp
     max_offset: 0.02              # [m]
@@ -146,6 +156,8 @@ controller:
     mocap_frame: world            # the motion-capture world frame (mocap_optitrack's convention)
     mocap_bodies: [robot_profile, human_profile, human_hand]
     lockstep_sync_timeout: 0.5    # longest wait for the simulator's motion-capture frames of a sample [s of wall time]
+    calibration_timeout: 2.0      # no world -> panda_link0 calibration on tf this long after start: an error for the operator [s of wall time]
+    gripper_connect_wait: 2.0     # lockstep: a gripper command with no connection to gripper_node yet waits this long for one [s of wall time]
     data_rate: 1000.0             # Data telemetry rate [Hz] (the thesis logged at the control rate)
 
 # gripper_node (thesis 5.1.2, Eq. 5.2): go_to(width, 100 mm/s, 100 N).
@@ -159,6 +171,7 @@ gripper:
   tolerance_mm: 1.0               # "the current opening matches the goal within 1 mm" (5.1.2)
   grasp_tolerance_mm: 2.0         # a stall within this of the profile width is a grasp of the profile
   timeout_s: 5.0
+  object_lost_s: 0.08             # after grasp_reached, no object detected this long: the part left the fingers, gripper_failure (issue #7; the firmware re-stalls on a part within its 20 ms stall time) [s]
 gripper_node:
   rate: 100.0                     # feedback polling [Hz]
 
@@ -227,6 +240,7 @@ scripted_operator:
   contact_force: 0.05             # ... and the profiles touch (ground-truth contact force above this [N]) ...
   contact_distance: 0.001         # ... or sit within this of the assembled pose [m]
   assembly_give_up: 15.0          # in ASSEMBLY without contact this long, press it anyway (the run then fails) [s]
+  restart_start_delay: 2.0        # a controller back in IDLE mid-task (restarted) gets Start again this much later [s of sim time]
   success_align_mm: 2.0           # success: the final alignment error at most 2 mm and 1 deg (issue #4)
   success_align_deg: 1.0
 
@@ -296,25 +310,25 @@ safety:
       table: 0.001                # the open pads end 2.5 mm above the table at the pick (URDF; ours)
       robot_profile: 0.005        # arm / gripper body vs the robot's profile lying free (ours)
       fingers_robot_profile: 0.0  # the open fingers straddle it at PRE-GRASP, 32 mm either side (URDF)
-      human_profile: 0.005        # arm / gripper vs the person's profile (ours; the T's fingers pass 10 mm from it)
+      human_profile: 0.002        # arm / gripper vs the person's profile (ours; the T's fingers pass 10 mm from it; v_L_side_left's REORIENTATION ends with link 4 3 mm from it)
       held_profile_table: -0.002  # it lies on the table at the start of LIFT: touching is no collision (ours)
       held_profile_human_profile: -0.002  # assembled with zero gap (Eq. 5.3); 2 mm of tracking error tolerated (ours)
-      held_profile_arm: 0.005     # the held profile vs links 0-6 (ours)
+      held_profile_arm: 0.002     # the held profile vs links 0-6 (ours; humh_robv's and v_T50_angle_right's ALIGNMENT pass links 4 and 0 at 4-5 mm)
       hand: 0.0                   # SSM distances (the protective distance is the margin there)
       held_profile_hand: 0.0
   feasibility:                    # safety/feasibility.py
-    joint_margin: 0.05            # [rad] a goal this close to a Table 4.1 position limit is refused (ours, ~3 deg)
+    joint_margin: 0.015           # [rad] a goal closer than this to a Table 4.1 position limit is refused; the planner's IK keeps it too (ours: the impedance loop overshot goals on a limit by up to 9 mrad, closed loop, and the robot's reflex allows 2 mrad beyond, franka_sim.reflexes; v_T50_front_left's straight RETREAT ends 18 mrad inside J5's)
     resolution: 0.01              # [rad] largest joint change between two checked configurations of a path (ours)
   ssm:                            # speed and separation monitoring, ISO/TS 15066 5.5.4 (safety/ssm.py)
     human_speed: 1.6              # v_h [m/s], ISO/TS 15066 (from ISO 13855)
     reaction_time: 0.03           # T_r [s]: OptiTrack latency ~5 ms + a 4 ms frame + ROS ~2 ms + a 1 ms tick, x2.5 (ours)
     stop_latency: 0.01            # t_0 [s]: the stop starts at the next tick, Ruckig's jerk ramp ddq/dddq = 2 ms (ours)
-    stop_acceleration_scale: 0.8  # [-] braking time estimated at 80 % of Table 4.1's ddq_max (JointTrajectory.stop brakes at 100 %; ours)
+    stop_acceleration_scale: 0.6  # [-] braking time estimated at 60 % of Table 4.1's ddq_max: JointTrajectory.stop brakes at 100 %, a slow-down along the path at trajectory.speed_scaling's 95 % less the segment's own acceleration (acceleration_scale 0.3; ours)
     intrusion_distance: 0.0       # C [m]: the hand's extent beyond the tracked marker is the sphere below (ours)
     human_uncertainty: 0.005      # Z_d [m]: OptiTrack 0.2 mm on a tool tip plus the marker's place on the hand (ours)
     robot_uncertainty: 0.01       # Z_r [m]: the impedance loop's tracking error, 8.3 mm at most (README, closed loop)
-    hand_radius: 0.1              # [m] fingertips ~10 cm from a marker cluster on the back of the hand (ours)
-    hysteresis: 0.05              # [m] a stopped robot starts again only this far beyond S_p(0) (ours)
+    hand_radius: 0.06             # [m] the person's hand around its tracked centre: franka_sim's hand, an ellipsoid of 45 x 35 x 50 mm semi-axes, plus 10 mm (ours)
+    hysteresis: 0.02              # [m] a stopped robot starts again only this far beyond S_p(0) (ours)
     scale_rise_rate: 2.0          # [1/s] the speed scale recovers from 0 to 1 in 0.5 s at the fastest (ours)
     stop_when_hand_unknown: true  # no tracked hand: stop (the separation cannot be known)
   pfl:                            # power and force limiting, ISO/TS 15066 5.5.5 (safety/pfl.py)
@@ -324,12 +338,23 @@ safety:
     debounce_time: 0.004          # [s] ... the filtered force must stay over the threshold this long to trip (ours)
     release_time: 0.5             # [s] ... and under release_force this long to clear (ours)
     back_off_distance: 0.02       # [m] back off along the approach when tripped (ours)
-    wrench_is_force_on_robot: true  # the sign of O_F_ext_hat_K: true = the force the environment applies to the robot
+    wrench_is_force_on_robot: false # the sign of O_F_ext_hat_K: franka's (and franka_sim's) is the wrench the robot exerts on its surroundings (a push along +z reads -z)
     contact_speed: 0.02           # [m/s] guarded approach: speed at contact, ~10x under ISO/TS 15066's bound for 40 N (0.19 m/s)
     approach_deceleration: 0.25   # [m/s^2] guarded approach: braking toward the contact speed (ours)
     hand_stiffness: 75000.0       # k [N/m]: ISO/TS 15066 Table A.2, hands and fingers (75 N/mm)
     hand_mass: 0.6                # m_H [kg]: ISO/TS 15066 Table A.3, hands and fingers
     robot_effective_mass: 9.2     # m_R [kg]: ISO/TS 15066 A.3.3, M/2 + m_L; links 1-7 16.1 kg (Gaz et al.) + 2F-85 1 kg + profile ~0.2 kg
+  supervision:                    # how the Controller uses the layer (controller.py, issue #7)
+    recheck_period: 0.1           # [s] a goal that failed its check is checked again at most this often ...
+    recheck_position: 0.002       # [m] ... once a tracked profile moved this far since the last check (or at Resume); also the rest of a running path (ours)
+    recheck_angle_deg: 1.0        # [deg] (ours)
+    path_samples: 40              # [-] points of a joint segment's path handed to the check (resampled there at feasibility.resolution)
+    ssm_period: 0.004             # [s] SSM runs at the motion-capture rate, 250 Hz (its reaction_time counts a 4 ms frame)
+    contact_force_max_age: 0.02   # [s] franka_sim's profile contact force (simulation only) is used while this fresh
+    held_profile_debounce_frames: 3  # [-] frames of the held profile off the grasp (controller.grasp_check) in a row before it counts as moved
+    pull_force: 20.0              # [N] a force this large on the robot within pull_window makes those frames a pull-out, even when motion capture rejects them as jumps (ours)
+    pull_window: 0.5              # [s] (ours)
+    recovery_timeout: 3.0         # [s] the robot must be back from a reflex / hold this soon after the Start that asked for error recovery
   mocap:                          # motion-capture faults (safety/mocap_monitor.py)
     timeout: 0.1                  # [s] a body not seen for longer is lost (issue #7)
     max_speed: 3.0                # [m/s] faster than a person moves a hand-held part (ours; ISO 13855's walking speed 1.6, arm 2.0)

@@ -61,6 +61,9 @@ class MujocoLoop:
         sim.advance(Command(CommandKind.EFFORT, sim.time_ns, out.tau))
         if not self.states or self.states[-1] != c.state.value:
             self.states.append(c.state.value)
+            # What franka_sim's node does with the status topic: the person's presentation, the
+            # state-triggered faults.
+            sim.on_task_state(c.state.value)
 
     def record_contacts(self, threshold: float = 5.0) -> None:
         """The contacts of the last step pushing harder than ``threshold`` [N], as (t, geom, geom, N)."""

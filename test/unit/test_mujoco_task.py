@@ -1,7 +1,8 @@
-"""Every experiment of config/experiments.yaml, start to ASSEMBLY, on franka_sim's MuJoCo physics in
+"""Every experiment of config/experiments.yaml, start to ASSEMBLY and on to DONE, on franka_sim's MuJoCo physics in
 one process (test/unit/mujoco_loop.py: the Controller, the emulated 2F-85 and motion capture,
-without ROS): the task completes aligned within issue #4's 2 mm / 1 deg, no joint limit is
-exceeded, and nothing but the fingers on the held profile presses harder than the PFL threshold."""
+without ROS): the task completes aligned within issue #4's 2 mm / 1 deg without a safe hold (no
+false positive of the safety layer), no joint limit is exceeded, and nothing but the fingers on
+the held profile presses harder than the PFL threshold."""
 
 import numpy as np
 import pytest
@@ -12,7 +13,7 @@ from hri_assembly_task.config import JointLimits, load_config
 from hri_assembly_task.task import load_scenarios, profiles_from_config
 
 CONFIG = load_config()
-SCENARIOS = load_scenarios("config/experiments.yaml")
+SCENARIOS = [s for s in load_scenarios("config/experiments.yaml") if not s.faults]   # the fault cases: rostests
 
 
 @pytest.mark.parametrize("scenario", SCENARIOS, ids=[s.name for s in SCENARIOS])
@@ -30,6 +31,7 @@ def test_experiment_reaches_assembly(scenario):
         q = loop.sim.data.qpos[loop.sim.scene.arm_dofs]
         worst = np.maximum(worst, np.maximum(limits.q_min - q, q - limits.q_max))
     assert loop.controller.state.value == "ASSEMBLY", (loop.states, loop.controller.alert)
+    assert "SAFE_HOLD" not in loop.states, (loop.states, loop.controller.alert)  # no false positive of the safety layer
     for _ in range(1000):  # a second in contact
         loop.step()
         loop.record_contacts(5.0)
@@ -44,3 +46,7 @@ def test_experiment_reaches_assembly(scenario):
     meant = {"table", "robot_profile_bar", "robot_profile_marker_base"}
     pushes = [(g1, g2, f) for _, g1, g2, f in loop.contacts if "pad" not in g1 + g2 and not {g1, g2} <= meant]
     assert max((f for *_, f in pushes), default=0.0) < threshold, pushes[:3]
+    # "Assembly done": RELEASE and RETREAT (whose straight lines are checked too) to DONE, still no hold.
+    loop.controller.command("assembly_done")
+    assert loop.run_until("DONE", 10.0), (loop.states, loop.controller.alert)
+    assert "SAFE_HOLD" not in loop.states, (loop.states, loop.controller.alert)
