@@ -63,6 +63,20 @@ class TestReaction:
         none = reaction_of({"kind": "push_arm", "at_state": "REORIENTATION"}, data, [], [])
         assert none.reaction == "none" and math.isnan(none.delay_s)
 
+    def test_hold_escalated_to_error(self):
+        """SAFE_HOLD (a pull's contact force) straight into ERROR (the part gone): the reaction is
+        the ERROR, its delay the ERROR's, the hold named in the alert; a hold that resumes first and
+        an ERROR later stays a SAFE_HOLD."""
+        data = telemetry([("LIFT", 0.52), ("SAFE_HOLD", 0.06), ("ERROR", 0.3)])
+        t_err = next(t for t, s in data if s == "ERROR")
+        alerts = [(0.52, "SAFE_HOLD", "SAFE_HOLD in LIFT: contact: ..."), (t_err, "ERROR", "ERROR in LIFT: gripper ...")]
+        r = reaction_of({"kind": "pull_profile", "at_state": "LIFT", "after_s": 0.5}, data, alerts, [])
+        assert r.reaction == "ERROR" and r.delay_s == pytest.approx(0.08, abs=1e-6) and not r.recovered
+        assert r.text().startswith("ERROR after 0.080 s: ERROR in LIFT") and "SAFE_HOLD in LIFT: contact" in r.alert
+        data = telemetry([("LIFT", 0.52), ("SAFE_HOLD", 0.06), ("LIFT", 0.5), ("ERROR", 0.1)])
+        r = reaction_of({"kind": "pull_profile", "at_state": "LIFT", "after_s": 0.5}, data, alerts, [])
+        assert r.reaction == "SAFE_HOLD" and r.delay_s == pytest.approx(0.02, abs=1e-6)
+
     def test_kill_controller_hold_at_the_unanswered_sample(self):
         """kill_controller: the telemetry stops (the last answered sample), franka_sim's watchdog names
         the first unanswered one: HOLD 1 ms after it; the restarted controller's DONE: recovered."""

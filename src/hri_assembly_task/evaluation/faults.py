@@ -216,9 +216,17 @@ def reaction_of(fault: Mapping[str, Any], data: Sequence[tuple[float, str]], ale
                 return Reaction("HOLD", float(m.group(1)) - last, "franka_sim's watchdog: communication_constraints_violation",
                                 done)
         return Reaction("none", math.nan, "no watchdog hold", done)
-    for t, s in data:
+    for i, (t, s) in enumerate(data):
         if t >= start and s in REACTION_STATES:
             alert = next((a for ta, sa, a in alerts if sa == s and ta >= t - 0.05), "")
+            if s == "SAFE_HOLD":
+                # A hold that ends in ERROR without leaving it (a pull is a contact force first,
+                # then the part is gone): the reaction to the fault is the ERROR, after the hold.
+                nxt = next(((te, se) for te, se in data[i:] if se != "SAFE_HOLD"), None)
+                if nxt is not None and nxt[1] == "ERROR":
+                    err = next((a for ta, sa, a in alerts if sa == "ERROR" and ta >= nxt[0] - 0.05), "")
+                    return Reaction("ERROR", nxt[0] - start, f"{err} (after {alert or 'SAFE_HOLD'} at {t - start:.3f} s)",
+                                    done)
             return Reaction(s, t - start, alert, done)
     rejected = next(((ta, a) for ta, _, a in alerts if ta >= start and "rejected" in a), None)
     if rejected is not None:
