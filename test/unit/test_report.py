@@ -75,8 +75,20 @@ class TestTable:
                "| 32.485 ± 2.393 | 0.0084 ± 0.0015 | 0.0066 ± 0.0008 | 11.07 ± 0.68 |" in lines
         assert "| v_L | 30.000 | 0.00400 | 0.00500 | 6.00 |" in lines
         assert "| Mean ± SD | – | – | – | – |" in lines  # over successful runs only: v_L failed
-        assert "3 of 4 runs succeeded; failed: v_L" in md
+        assert "3 of 4 experiments succeeded (failed: v_L)." in md
         assert "| v_L | – / – / – / – / – / – / – | – / – / – / – / – / – / – | – / – / – / – / – / – / – |" in lines
+
+    def test_fault_cases_judged_by_their_reaction(self, config):
+        """A fault case that ends in ERROR as its entry expects is not a failed experiment: the last
+        line counts the experiments by success and the fault cases by their reaction."""
+        ok = row("exp1", 20.0, 0.001, 0.002, 3.0)
+        pulled = row("fault_pull_profile", 5.0, 0.001, 0.002, 3.0, success=False)
+        pulled.extra = {"fault_reaction": "ERROR after 0.040 s", "fault_recovered": False, "fault_expected": True}
+        missed = row("fault_push_arm", 5.0, 0.001, 0.002, 3.0, success=False)
+        missed.extra = {"fault_reaction": "none", "fault_recovered": False, "fault_expected": "false"}
+        md = table_markdown([ok, pulled, missed], ThesisTable.from_config(config))
+        assert md.rstrip().splitlines()[-1] == ("1 of 1 experiments succeeded; 1 of 2 fault cases reacted as expected "
+                                                "(not: fault_push_arm).")
 
     def test_per_joint(self, config):
         """The per-joint table gives each joint's RMSE [mrad] and RMS torques, J1 first."""

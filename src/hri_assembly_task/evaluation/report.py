@@ -160,8 +160,17 @@ def table_markdown(rows: Sequence[ExperimentMetrics], thesis: ThesisTable | None
                for f, scale, v in (("{:.2f}", 1000.0, m.joint_rmse_per_joint_rad), ("{:.1f}", 1.0, m.tau_rms_per_joint_nm),
                                    ("{:.1f}", 1.0, m.tau_rms_measured_per_joint_nm))]
         out.append(f"| {m.name} | " + " | ".join(per) + " |")
-    failed = [m.name for m in rows if not m.success]
-    out += ["", f"{len(rows) - len(failed)} of {len(rows)} runs succeeded" + (f"; failed: {', '.join(failed)}" if failed else "."), ""]
+    # A fault case is judged by its reaction (it may end in ERROR, as expected), the rest by success.
+    is_fault = ["fault_reaction" in m.extra for m in rows]
+    tasks = [m for m, f in zip(rows, is_fault) if not f]
+    fault_rows = [m for m, f in zip(rows, is_fault) if f]
+    failed = [m.name for m in tasks if not m.success]
+    line = f"{len(tasks) - len(failed)} of {len(tasks)} experiments succeeded" + (f" (failed: {', '.join(failed)})" if failed else "")
+    if fault_rows:
+        unexpected = [m.name for m in fault_rows if m.extra.get("fault_expected") not in (True, np.True_, "true")]
+        line += (f"; {len(fault_rows) - len(unexpected)} of {len(fault_rows)} fault cases reacted as expected"
+                 + (f" (not: {', '.join(unexpected)})" if unexpected else ""))
+    out += ["", line + ".", ""]
     return "\n".join(out)
 
 
