@@ -51,7 +51,7 @@ rostest:
 	$(WITH_ENV) tools/run_rostests.sh
 
 run: setup
-	$(WITH_ENV) tools/run.sh
+	$(WITH_ENV) tools/run.sh $(ARGS)
 
 bench: setup
 	$(WITH_ENV) python bench/run_all.py

@@ -2,6 +2,7 @@
   <!-- The whole system, as the thesis' hri_assembly_task.launch: the robot (franka_sim unless
        use_real_robot), the controller, gripper_node, the operator GUI and RViz. -->
   <arg name="use_real_robot" default="false" doc="true: no franka_sim; a robot bridge publishes the franka_state_controller topics and takes /franka_control commands"/>
+  <arg name="simulator" default="$(eval not use_real_robot)" doc="start franka_sim here; false with franka_sim.launch running elsewhere (another machine, the same master)"/>
   <arg name="headless" default="false" doc="no GUI and no RViz (with operator:=scripted for unattended runs)"/>
   <arg name="gui" default="$(eval not headless)" doc="the tkinter operator panel (scripts/GUI.py)"/>
   <arg name="rviz" default="$(eval not headless)" doc="RViz with rviz/hri_assembly_task.rviz"/>
@@ -25,7 +26,7 @@
   <param name="/use_sim_time" value="$(eval not use_real_robot)"/>
   <rosparam command="load" file="$(arg config)" ns="hri_assembly_task"/>
 
-  <include unless="$(arg use_real_robot)" file="$(find hri_assembly_task)/launch/franka_sim.launch">
+  <include if="$(arg simulator)" file="$(find hri_assembly_task)/launch/franka_sim.launch">
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="lockstep_max_rtf" value="$(arg lockstep_max_rtf)"/>
     <arg name="scenario_file" value="$(arg scenario_file)"/>
