@@ -125,6 +125,10 @@ control:
 profiles:
   robot: {length: 0.33, width: 0.02, height: 0.02}
   human: {length: 0.35, width: 0.02, height: 0.02}
+  # The motion-capture marker base at each profile's negative-x end (thesis 5.1.3; its size an
+  # assumption, reference.md): a block of the profile's height, wider than the section, beyond the
+  # end of the extrusion. franka_sim builds it, the safety layer's collision scene holds it.
+  marker_base_size: [0.02, 0.04, 0.02]   # [m], x y z
 
 controller:
   dt: 0.001                       # the robot's control period [s] (1 kHz, libfranka)
@@ -417,10 +421,7 @@ franka_sim:
     human_length: 0.35           # [m]
     section: 0.02                # [m], square section
     linear_mass: 0.45            # [kg/m], Profile 5 20x20 is about 0.4-0.5 kg/m (reference.md)
-    # The motion-capture marker base at the negative-x end (an assumption: reference.md): a block
-    # of the profile's height, wider than the section, beyond the end of the extrusion.
-    marker_base_mass: 0.05       # [kg]
-    marker_base_size: [0.02, 0.04, 0.02]   # [m], x y z
+    marker_base_mass: 0.05       # [kg], the marker base of profiles.marker_base_size
     friction: 0.6                # aluminium on aluminium [-]
   gripper:
     # The command ranges are the 2F-85's (thesis Table 4.3), in hri_assembly_task.gripper.

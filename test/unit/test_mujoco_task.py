@@ -1,4 +1,4 @@
-"""Every experiment of config/experiments.yaml, start to ASSEMBLY and on to DONE, on franka_sim's MuJoCo physics in
+"""Every experiment of config/experiments.yaml and every start scene of config/scenarios.yaml, start to ASSEMBLY and on to DONE, on franka_sim's MuJoCo physics in
 one process (test/unit/mujoco_loop.py: the Controller, the emulated 2F-85 and motion capture,
 without ROS): the task completes aligned within issue #4's 2 mm / 1 deg without a safe hold (no
 false positive of the safety layer), no joint limit is exceeded, and nothing but the fingers on
@@ -13,7 +13,8 @@ from hri_assembly_task.config import JointLimits, load_config
 from hri_assembly_task.task import load_scenarios, profiles_from_config
 
 CONFIG = load_config()
-SCENARIOS = [s for s in load_scenarios("config/experiments.yaml") if not s.faults]   # the fault cases: rostests
+# Every experiment but the fault cases (rostests), and the start scenes `make run` and the launch files use.
+SCENARIOS = [s for s in load_scenarios("config/experiments.yaml") if not s.faults] + load_scenarios("config/scenarios.yaml")
 
 
 @pytest.mark.parametrize("scenario", SCENARIOS, ids=[s.name for s in SCENARIOS])

@@ -158,3 +158,27 @@ def test_resample_path():
     assert np.max(np.abs(np.diff(out, axis=0))) <= 0.01 + 1e-12
     assert np.min(np.linalg.norm(out - path[1], axis=1)) < 1e-9
     assert len(resample_path(np.zeros((4, 7)), 0.01)) == 1
+
+
+class TestMarkerBase:
+    def test_held_marker_base_is_part_of_the_held_profile(self, solver, config):
+        """The held profile's marker base (profiles.marker_base_size, beyond its -x end) is in the
+        collision scene: held upright with that end down, 10 mm above the table, the marker base
+        reaches 10 mm below the end and the held profile is 0 mm from the table (it was 10 mm
+        without it); a config without the marker base gives the bar alone."""
+        from hri_assembly_task.safety.scene import HELD_TABLE, SafetyScene
+        q = np.array(config["robot"]["ready_pose"]) if "ready_pose" in config["robot"] else \
+            np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+        ee = solver.forward_kinematics(q)
+        up = pin.SE3(pin.utils.rotate("y", -np.pi / 2), np.array([0.5, 0.0, 0.01 + ROBOT.length / 2]))
+        assert np.allclose(up.rotation[:, 0], [0.0, 0.0, 1.0])          # x up: the -x end down
+        ee_T = ee.actInv(up)
+        mb_x = float(config["profiles"]["marker_base_size"][0])
+        bare = {k: v for k, v in config.items() if k != "profiles"}
+        bare["profiles"] = {k: v for k, v in config["profiles"].items() if k != "marker_base_size"}
+        for cfg, expect in ((config, 0.01 - mb_x), (bare, 0.01)):
+            scene = SafetyScene(solver, cfg, ROBOT, HUMAN)
+            scene.set_groups([HELD_TABLE])
+            scene.set_scene(held_profile=ee_T)
+            d = min(c.distance for c in scene.distances(q) if c.robot_part == "held_profile")
+            assert d == pytest.approx(expect, abs=1e-6)

@@ -183,11 +183,24 @@ class SafetyScene:
             "held_profile": geom.addGeometryObject(
                 pin.GeometryObject("held_profile", self._ee_joint, self._ee_in_joint, box(robot_profile))),
         }
+        # The held profile's marker base (profiles.marker_base_size) beyond its negative-x end:
+        # wider than the section, it is what a REORIENTATION swings into link 4 first.
+        mb = config.get("profiles", {}).get("marker_base_size")
+        self._marker_offset: pin.SE3 | None = None
+        if mb is not None:
+            mb = check_vector(mb, 3, "profiles.marker_base_size")
+            if np.any(mb <= 0.0):
+                raise SafetyError(f"profiles.marker_base_size: {mb.tolist()} must be positive")
+            self._marker_offset = pin.SE3(np.eye(3), np.array([-0.5 * robot_profile.length - 0.5 * mb[0], 0.0, 0.0]))
+            self._obj["held_marker_base"] = geom.addGeometryObject(
+                pin.GeometryObject("held_marker_base", self._ee_joint, self._ee_in_joint * self._marker_offset,
+                                   coal.Box(*mb)))
         if hand_radius is not None:
             if not (math.isfinite(hand_radius) and hand_radius >= 0.0):
                 raise SafetyError(f"hand_radius: {hand_radius!r} is not a radius [m]")
             self._obj["hand"] = geom.addGeometryObject(pin.GeometryObject("hand", 0, pin.SE3.Identity(), coal.Sphere(hand_radius)))
         held = self._obj["held_profile"]
+        marker = self._obj.get("held_marker_base")
         pairs: list[tuple[str, int, int, str, str]] = []   # group, robot geometry, obstacle geometry, part, obstacle
 
         def add(group: str, robot_ids: Iterable[int], obstacle: str) -> None:
@@ -201,14 +214,23 @@ class SafetyScene:
         pairs.append((HELD_TABLE, held, self._obj["table"], "held_profile", "table"))
         pairs.append((HELD_HUMAN, held, self._obj["human_profile"], "held_profile", "human_profile"))
         add(HELD_ARM, [i for i in robot if part[i] in _ARM_LINKS], "held_profile")
+        if marker is not None:
+            # The marker base is part of the held profile: the same groups, but not against the
+            # person's profile (the assembly joins the other end, at zero gap).
+            pairs.append((HELD_TABLE, marker, self._obj["table"], "held_profile", "table"))
+            pairs += [(HELD_ARM, i, marker, part[i], "held_profile") for i in robot if part[i] in _ARM_LINKS]
         if "hand" in self._obj:
             add(HAND, robot, "hand")
             pairs.append((HELD_HAND, held, self._obj["hand"], "held_profile", "hand"))
+            if marker is not None:
+                pairs.append((HELD_HAND, marker, self._obj["hand"], "held_profile", "hand"))
         for _, a, b, _, _ in pairs:
             geom.addCollisionPair(pin.CollisionPair(a, b))
         self._pairs = pairs
         self._robot_joint = {i: geom.geometryObjects[i].parentJoint for i in robot}
         self._robot_joint[held] = self._ee_joint
+        if marker is not None:
+            self._robot_joint[marker] = self._ee_joint
         self.data = model.createData()
         self.gdata = pin.GeometryData(geom)
         for k, (group, *_rest) in enumerate(pairs):
@@ -237,6 +259,9 @@ class SafetyScene:
         if held_profile is not None:
             ee_T = check_pose(held_profile, "held_profile (ee_T_profile)")
             self.geom.geometryObjects[self._obj["held_profile"]].placement = self._ee_in_joint * ee_T
+            if self._marker_offset is not None:
+                self.geom.geometryObjects[self._obj["held_marker_base"]].placement = \
+                    self._ee_in_joint * ee_T * self._marker_offset
             present.add("held_profile")
         elif robot_profile_pose is not None:
             self.geom.geometryObjects[self._obj["robot_profile"]].placement = check_pose(robot_profile_pose, "robot_profile_pose")

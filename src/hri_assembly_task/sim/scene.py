@@ -259,7 +259,7 @@ class Scene:
         section = float(prof.get("section", 0.02))
         rho = float(prof.get("linear_mass", 0.45))
         mb_mass = float(prof.get("marker_base_mass", 0.05))
-        mb_size = _vec(prof, "marker_base_size", 3, w)
+        mb_size = _vec(self.config["profiles"], "marker_base_size", 3, "profiles")
         friction = float(prof.get("friction", 0.6))
         solref = _vec(sim, "contact_solref", 2, "franka_sim")
         lengths = {ROBOT_PROFILE: float(prof.get("robot_length", 0.33)),
