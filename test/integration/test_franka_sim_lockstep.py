@@ -93,8 +93,11 @@ class Controller:
 
     def _on(self, m):
         t = stamp_ns(m.header.stamp)
-        if self.stopped or t in self.answered:
+        if self.stopped:
             return
+        # A sample franka_sim sends again was not answered in time (on a loaded machine the first
+        # answer can go out before the command topic's connection stands): answer it again, as
+        # controller_node does; franka_sim counts duplicates as stale.
         self.answered.add(t)
         self.pub.publish(JointState(header=m.header, effort=list(self.effort_for(t))))
 
