@@ -416,10 +416,7 @@ franka_sim:
     center_xy: [0.35, 0.0]       # [m]
     friction: 0.4                # aluminium on a laminated table top [-], an assumption
   profiles:
-    # Aluminium "Profile 5 20x20" (thesis 5.1.1): 330 mm robot-held, 350 mm human-held.
-    robot_length: 0.33           # [m]
-    human_length: 0.35           # [m]
-    section: 0.02                # [m], square section
+    # Aluminium "Profile 5 20x20" (thesis 5.1.1), its dimensions in the top-level profiles section.
     linear_mass: 0.45            # [kg/m], Profile 5 20x20 is about 0.4-0.5 kg/m (reference.md)
     marker_base_mass: 0.05       # [kg], the marker base of profiles.marker_base_size
     friction: 0.6                # aluminium on aluminium [-]

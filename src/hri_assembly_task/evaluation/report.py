@@ -161,14 +161,12 @@ def table_markdown(rows: Sequence[ExperimentMetrics], thesis: ThesisTable | None
                                    ("{:.1f}", 1.0, m.tau_rms_measured_per_joint_nm))]
         out.append(f"| {m.name} | " + " | ".join(per) + " |")
     # A fault case is judged by its reaction (it may end in ERROR, as expected), the rest by success.
-    is_fault = ["fault_reaction" in m.extra for m in rows]
-    tasks = [m for m, f in zip(rows, is_fault) if not f]
-    fault_rows = [m for m, f in zip(rows, is_fault) if f]
+    tasks = [m for m in rows if "fault_reaction" not in m.extra]
     failed = [m.name for m in tasks if not m.success]
     line = f"{len(tasks) - len(failed)} of {len(tasks)} experiments succeeded" + (f" (failed: {', '.join(failed)})" if failed else "")
-    if fault_rows:
-        unexpected = [m.name for m in fault_rows if m.extra.get("fault_expected") not in (True, np.True_, "true")]
-        line += (f"; {len(fault_rows) - len(unexpected)} of {len(fault_rows)} fault cases reacted as expected"
+    if faults:
+        unexpected = [m.name for m in faults if m.extra.get("fault_expected") not in (True, np.True_, "true")]
+        line += (f"; {len(faults) - len(unexpected)} of {len(faults)} fault cases reacted as expected"
                  + (f" (not: {', '.join(unexpected)})" if unexpected else ""))
     out += ["", line + ".", ""]
     return "\n".join(out)

@@ -211,26 +211,22 @@ class SafetyScene:
         add(ROBOT_PROFILE, [i for i in robot if not _FINGER.match(part[i])], "robot_profile")
         add(FINGERS_ROBOT_PROFILE, [i for i in robot if _FINGER.match(part[i])], "robot_profile")
         add(HUMAN_PROFILE, robot, "human_profile")
-        pairs.append((HELD_TABLE, held, self._obj["table"], "held_profile", "table"))
+        # The held profile is the bar and its marker base, each against the table, links 0-6 and
+        # the hand; the bar alone against the person's profile (the assembly joins the other end,
+        # at zero gap).
+        held_parts = [held] if marker is None else [held, marker]
         pairs.append((HELD_HUMAN, held, self._obj["human_profile"], "held_profile", "human_profile"))
-        add(HELD_ARM, [i for i in robot if part[i] in _ARM_LINKS], "held_profile")
-        if marker is not None:
-            # The marker base is part of the held profile: the same groups, but not against the
-            # person's profile (the assembly joins the other end, at zero gap).
-            pairs.append((HELD_TABLE, marker, self._obj["table"], "held_profile", "table"))
-            pairs += [(HELD_ARM, i, marker, part[i], "held_profile") for i in robot if part[i] in _ARM_LINKS]
+        for h in held_parts:
+            pairs.append((HELD_TABLE, h, self._obj["table"], "held_profile", "table"))
+            pairs += [(HELD_ARM, i, h, part[i], "held_profile") for i in robot if part[i] in _ARM_LINKS]
         if "hand" in self._obj:
             add(HAND, robot, "hand")
-            pairs.append((HELD_HAND, held, self._obj["hand"], "held_profile", "hand"))
-            if marker is not None:
-                pairs.append((HELD_HAND, marker, self._obj["hand"], "held_profile", "hand"))
+            pairs += [(HELD_HAND, h, self._obj["hand"], "held_profile", "hand") for h in held_parts]
         for _, a, b, _, _ in pairs:
             geom.addCollisionPair(pin.CollisionPair(a, b))
         self._pairs = pairs
         self._robot_joint = {i: geom.geometryObjects[i].parentJoint for i in robot}
-        self._robot_joint[held] = self._ee_joint
-        if marker is not None:
-            self._robot_joint[marker] = self._ee_joint
+        self._robot_joint.update({h: self._ee_joint for h in held_parts})
         self.data = model.createData()
         self.gdata = pin.GeometryData(geom)
         for k, (group, *_rest) in enumerate(pairs):

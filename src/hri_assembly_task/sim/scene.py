@@ -30,7 +30,7 @@ import numpy as np
 
 from ..config import load_config, package_path
 from ..gripper import FORCE_RANGE_N
-from ..task import Scenario
+from ..task import Scenario, profiles_from_config
 from .transforms import Pose
 
 # contype / conaffinity bits: a contact happens when (contype1 & conaffinity2) | (contype2 & conaffinity1).
@@ -255,25 +255,25 @@ class Scene:
 
     def _profiles(self, spec: mujoco.MjSpec, sim: Mapping[str, Any], scenario: Scenario) -> None:
         prof = sim.get("profiles", {})
-        w = "franka_sim.profiles"
-        section = float(prof.get("section", 0.02))
         rho = float(prof.get("linear_mass", 0.45))
         mb_mass = float(prof.get("marker_base_mass", 0.05))
         mb_size = _vec(self.config["profiles"], "marker_base_size", 3, "profiles")
         friction = float(prof.get("friction", 0.6))
         solref = _vec(sim, "contact_solref", 2, "franka_sim")
-        lengths = {ROBOT_PROFILE: float(prof.get("robot_length", 0.33)),
-                   HUMAN_PROFILE: float(prof.get("human_length", 0.35))}
-        self.profile_lengths = lengths
-        self.profile_section = section
+        # The extrusions' dimensions are the package's (profiles), as the controller and the
+        # safety layer see them.
+        robot, human = profiles_from_config(self.config)
+        geometry = {ROBOT_PROFILE: robot, HUMAN_PROFILE: human}
+        self.profile_lengths = {name: g.length for name, g in geometry.items()}
+        self.profile_section = robot.width
         start = {ROBOT_PROFILE: Pose.from_se3(scenario.robot_profile), HUMAN_PROFILE: self.human_start_pose(scenario)}
-        for name, L in lengths.items():
-            pose = start[name]
+        for name, g in geometry.items():
+            L, pose = g.length, start[name]
             b = spec.worldbody.add_body(name=name, pos=pose.position, quat=pose.quat)
             b.add_freejoint(name=f"{name}_free")
             common = dict(type=mujoco.mjtGeom.mjGEOM_BOX, friction=[friction, 0.005, 0.0001], solref=solref,
                           contype=_OBJECT_TYPE, conaffinity=_OBJECT_AFFINITY)
-            b.add_geom(name=f"{name}_bar", size=[L / 2, section / 2, section / 2], mass=rho * L,
+            b.add_geom(name=f"{name}_bar", size=[L / 2, g.width / 2, g.height / 2], mass=rho * L,
                        rgba=[0.75, 0.77, 0.8, 1.0], **common)
             # The marker base (thesis 5.1.3) beyond the negative end: the profile frame stays at
             # the extrusion's centre, as Motive's rigid bodies were set up (Figure 3.3).
