@@ -64,7 +64,23 @@ class FakeController:
             rospy.sleep(0.1)
 
 
-class TestOperatorGui(unittest.TestCase):
+class GuiWindowCase(unittest.TestCase):
+    """A test class owning one GUI window (cls.root) on its own Xvfb display (cls.xvfb), both made
+    in setUpClass: closes them and gives the waits that keep Tk's event loop running."""
+
+    @classmethod
+    def tearDownClass(cls) -> None:
+        cls.root.destroy()
+        cls.xvfb.__exit__()
+
+    def pump(self) -> None:
+        self.root.update()
+
+    def wait(self, condition, what: str) -> None:
+        self.assertTrue(wait_for(condition, WAIT_S, self.pump), f"timed out waiting for {what}")
+
+
+class TestOperatorGui(GuiWindowCase):
     """One GUI for the whole class; the tests run in name order and build on each other's state."""
 
     @classmethod
@@ -81,18 +97,7 @@ class TestOperatorGui(unittest.TestCase):
         cls.node = load_gui_script().GuiNode(cls.root)
         cls.panel = cls.node.panel
 
-    @classmethod
-    def tearDownClass(cls) -> None:
-        cls.root.destroy()
-        cls.xvfb.__exit__()
-
     # ---- helpers
-    def pump(self) -> None:
-        self.root.update()
-
-    def wait(self, condition, what: str) -> None:
-        self.assertTrue(wait_for(condition, WAIT_S, self.pump), f"timed out waiting for {what}")
-
     def wait_state(self, text: str) -> None:
         self.wait(lambda: self.panel.state_label.cget("text") == text, f"the state label to read {text!r}")
 

@@ -9,7 +9,6 @@ import os
 import sys
 import threading
 import tkinter as tk
-import unittest
 from pathlib import Path
 
 import numpy as np
@@ -19,14 +18,13 @@ import rostest
 from geometry_msgs.msg import PoseStamped
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from test_gui import load_gui_script  # noqa: E402
+from test_gui import GuiWindowCase, load_gui_script  # noqa: E402
 from xvfb_display import Xvfb, wait_for  # noqa: E402
 
 from hri_assembly_task.config import package_path  # noqa: E402
 from hri_assembly_task.gui.panel import is_enabled  # noqa: E402
 from hri_assembly_task.msg import FaultInjection, SimGroundTruth  # noqa: E402
 
-WAIT_S = 20.0  # a bound on waits; nothing asserts a duration
 STEP_M = 0.02  # the test's ~sim_person_step_m (the default is 10 mm): the step is configurable
 TILT_DEG = 5.0
 # The person's profile upright, x down, z toward the robot (docs/interfaces.md), slightly turned.
@@ -73,7 +71,7 @@ class FakeSim:
             rospy.sleep(0.05)
 
 
-class TestSimulatedPerson(unittest.TestCase):
+class TestSimulatedPerson(GuiWindowCase):
     """One GUI for the class; the tests run in name order and build on each other's state."""
 
     @classmethod
@@ -85,17 +83,6 @@ class TestSimulatedPerson(unittest.TestCase):
         cls.root = tk.Tk()
         cls.node = load_gui_script().GuiNode(cls.root)
         cls.box = cls.node.sim_panel
-
-    @classmethod
-    def tearDownClass(cls) -> None:
-        cls.root.destroy()
-        cls.xvfb.__exit__()
-
-    def pump(self) -> None:
-        self.root.update()
-
-    def wait(self, condition, what: str) -> None:
-        self.assertTrue(wait_for(condition, WAIT_S, self.pump), f"timed out waiting for {what}")
 
     def press(self, nudge: str) -> PoseStamped:
         """Press a nudge button; the target franka_sim receives."""

@@ -64,70 +64,59 @@ class TestFormula:
         """JointTrajectory.stop() from 30 random motions: the braking takes at most T_s, and every
         point of the arm (links 3, 4, 5, 7, the fingertip) travels at most S_s from its speed
         before the stop (the joint-based model is conservative)."""
-        lim = JointLimits.from_config(config)
-        brake = lim.ddq_max * params.stop_acceleration_scale
-        frames = ["panda_link3", "panda_link4", "panda_link5", "panda_link7", "panda_ee"]
-        rng = np.random.default_rng(7)
-        worst = 0.0
-        for _ in range(30):
-            tr = JointTrajectory.from_config(config, lim)
-            tr.reset(ready_pose)
-            tr.plan(np.clip(ready_pose + rng.uniform(-0.6, 0.6, 7), lim.q_min + 0.01, lim.q_max - 0.01))
-            for _ in range(int(rng.integers(100, 500))):
-                tr.step()
-            q, dq = tr.q_d.copy(), tr.dq_d.copy()
-            t_b = float(np.max(np.abs(dq) / brake))
-            speed = {f: float(np.linalg.norm(solver.frame_jacobian(q, f, pin.LOCAL_WORLD_ALIGNED)[:3] @ dq)) for f in frames}
-            prev = {f: solver.forward_kinematics(q, f).translation for f in frames}
-            travelled = dict.fromkeys(frames, 0.0)
+        def stop(tr, t_b):
             assert tr.stop() <= params.stopping_time(t_b)
-            while not tr.done:
-                qq = tr.step()[0]
-                for f in frames:
-                    p = solver.forward_kinematics(qq, f).translation
-                    travelled[f] += float(np.linalg.norm(p - prev[f]))
-                    prev[f] = p
-            for f in frames:
-                assert travelled[f] <= params.stopping_distance(speed[f], t_b) + 1e-6, f
-                if speed[f] > 0.05:
-                    worst = max(worst, travelled[f] / params.stopping_distance(speed[f], t_b))
+
+        worst, _ = stop_travel(solver, config, ready_pose, params, 7, stop, lambda tr: not tr.done)
         assert worst > 0.3  # not vacuous: the model is of the right size
 
     def test_stopping_model_covers_the_stop_along_the_path(self, solver, config, ready_pose, params):
         """The stop SSM commands, the speed scale set to 0 (JointTrajectory.set_speed_scale: the
         arm brakes along its path), from 30 random motions: it takes at most T_s and no point of the
         arm travels more than S_s (the model, at stop_acceleration_scale of ddq_max, covers it)."""
-        lim = JointLimits.from_config(config)
-        brake = lim.ddq_max * params.stop_acceleration_scale
-        frames = ["panda_link3", "panda_link4", "panda_link5", "panda_link7", "panda_ee"]
-        rng = np.random.default_rng(8)
-        worst = 0.0
-        for _ in range(30):
-            tr = JointTrajectory.from_config(config, lim)
-            tr.reset(ready_pose)
-            tr.plan(np.clip(ready_pose + rng.uniform(-0.6, 0.6, 7), lim.q_min + 0.01, lim.q_max - 0.01))
-            for _ in range(int(rng.integers(100, 500))):
-                tr.step()
-            q, dq = tr.q_d.copy(), tr.dq_d.copy()
-            t_b = float(np.max(np.abs(dq) / brake))
-            speed = {f: float(np.linalg.norm(solver.frame_jacobian(q, f, pin.LOCAL_WORLD_ALIGNED)[:3] @ dq)) for f in frames}
-            prev = {f: solver.forward_kinematics(q, f).translation for f in frames}
-            travelled = dict.fromkeys(frames, 0.0)
-            tr.set_speed_scale(0.0)
-            steps = 0
-            while np.any(tr.dq_d) and not tr.done:
-                qq = tr.step()[0]
-                steps += 1
-                for f in frames:
-                    p = solver.forward_kinematics(qq, f).translation
-                    travelled[f] += float(np.linalg.norm(p - prev[f]))
-                    prev[f] = p
-            assert steps * tr.dt <= params.stopping_time(t_b) + tr.dt
-            for f in frames:
-                assert travelled[f] <= params.stopping_distance(speed[f], t_b) + 1e-6, f
-                if speed[f] > 0.05:
-                    worst = max(worst, travelled[f] / params.stopping_distance(speed[f], t_b))
+        worst, stops = stop_travel(solver, config, ready_pose, params, 8, lambda tr, t_b: tr.set_speed_scale(0.0),
+                                   lambda tr: np.any(tr.dq_d) and not tr.done)
+        for steps, t_b, dt in stops:
+            assert steps * dt <= params.stopping_time(t_b) + dt
         assert worst > 0.3
+
+
+def stop_travel(solver, config, ready_pose, params, seed, stop, moving):
+    """30 random motions from the ready pose, each stopped by ``stop(tr, t_b)`` part-way and
+    stepped while ``moving(tr)``: asserts that no point of the arm (links 3, 4, 5, 7, the
+    fingertip) travels more than the model's S_s from its speed before the stop; returns the
+    largest travelled / S_s of the points faster than 0.05 m/s and each stop's (steps, t_b, dt)."""
+    lim = JointLimits.from_config(config)
+    brake = lim.ddq_max * params.stop_acceleration_scale
+    frames = ["panda_link3", "panda_link4", "panda_link5", "panda_link7", "panda_ee"]
+    rng = np.random.default_rng(seed)
+    worst, stops = 0.0, []
+    for _ in range(30):
+        tr = JointTrajectory.from_config(config, lim)
+        tr.reset(ready_pose)
+        tr.plan(np.clip(ready_pose + rng.uniform(-0.6, 0.6, 7), lim.q_min + 0.01, lim.q_max - 0.01))
+        for _ in range(int(rng.integers(100, 500))):
+            tr.step()
+        q, dq = tr.q_d.copy(), tr.dq_d.copy()
+        t_b = float(np.max(np.abs(dq) / brake))
+        speed = {f: float(np.linalg.norm(solver.frame_jacobian(q, f, pin.LOCAL_WORLD_ALIGNED)[:3] @ dq)) for f in frames}
+        prev = {f: solver.forward_kinematics(q, f).translation for f in frames}
+        travelled = dict.fromkeys(frames, 0.0)
+        stop(tr, t_b)
+        steps = 0
+        while moving(tr):
+            qq = tr.step()[0]
+            steps += 1
+            for f in frames:
+                p = solver.forward_kinematics(qq, f).translation
+                travelled[f] += float(np.linalg.norm(p - prev[f]))
+                prev[f] = p
+        stops.append((steps, t_b, tr.dt))
+        for f in frames:
+            assert travelled[f] <= params.stopping_distance(speed[f], t_b) + 1e-6, f
+            if speed[f] > 0.05:
+                worst = max(worst, travelled[f] / params.stopping_distance(speed[f], t_b))
+    return worst, stops
 
 
 class TestMonitor:
