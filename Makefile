@@ -67,6 +67,8 @@ bench: setup
 # realistic / ours, Table 5.1's also realistic / thesis and ideal / ours).
 # OUT: where the results go (results/experiments, with SET=random results/random; make report reads
 # results/experiments, results/robustness and results/random).
+# MERGE=1: run the selection (GROUP=, PROFILE=, METHOD=) into an OUT that holds a whole run and keep its other
+# runs (their bags evaluated again; provenance.json's reruns names the rerun).
 # SET=random: N scenes (default 100) drawn with SEED (default 1) within config/random_scenes.yaml's
 # ranges, each reachable, written to OUT/scenes.yaml and run (issue #15 item 3; 2-3 min wall each here);
 # the same SEED gives the same scenes, and a rerun skips the scenes OUT/metrics.csv has rows for.
@@ -80,7 +82,8 @@ EXPERIMENT_SOURCE = $(if $(filter random,$(SET)),--random $(N) --seed $(SEED),--
 experiments: setup
 	@case "$(SET)" in ""|random) ;; *) echo "make experiments: SET=$(SET): expected SET=random or none" >&2; exit 2;; esac
 	$(WITH_ENV) python scripts/run_experiments $(EXPERIMENT_SOURCE) --out $(OUT) \
-	  $(if $(GROUP),--group $(GROUP)) $(if $(PROFILE),--profile $(PROFILE)) $(if $(METHOD),--method $(METHOD)); status=$$?; \
+	  $(if $(GROUP),--group $(GROUP)) $(if $(PROFILE),--profile $(PROFILE)) $(if $(METHOD),--method $(METHOD)) \
+	  $(if $(MERGE),--merge); status=$$?; \
 	  $(MAKE) --no-print-directory report; exit $$status
 
 # The README's results sections (between <!-- report:NAME --> markers) from results/ (evaluation/readme.py)

@@ -1,6 +1,7 @@
 """scripts/run_experiments as a user runs it: bad files, --only, evaluating bags, a launch end to end, Ctrl-C."""
 
 import csv
+import json
 import os
 import queue
 import shutil
@@ -115,6 +116,44 @@ class TestEvaluateOnly:
         one = run("--experiments", EXPERIMENTS, "--out", out, "--evaluate-only", "--only", "exp1", "--method", "thesis")
         with open(out / "metrics.csv", newline="") as f:
             assert [(x["profile"], x["method"]) for x in csv.DictReader(f)] == [("realistic", "thesis")], one.stdout
+
+
+class TestMerge:
+    def test_refused_without_a_whole_run(self, tmp_path):
+        """--merge into a directory without a whole run to keep is refused, naming what is missing; with --random too."""
+        r = run("--experiments", one_experiment(tmp_path), "--out", tmp_path / "out", "--merge", "--method", "thesis")
+        assert r.returncode == 2 and "holds no whole run" in r.stderr and "exp1.bag" in r.stderr, r.stderr
+        r = run("--random", "2", "--seed", "1", "--out", tmp_path / "out", "--merge")
+        assert r.returncode == 2 and "--merge is for a selection" in r.stderr
+
+    @needs_ros
+    def test_rerun_one_combination(self, tmp_path):
+        """A whole run of exp1 (realistic / ours, realistic / thesis, ideal / ours) is there; --merge --method thesis
+        runs exp1 as realistic / thesis again (through the contract launch: no telemetry, a failed row) and keeps
+        the two others, evaluated again from their bags, in a bare run's order; provenance.json keeps its record
+        and names the rerun."""
+        out = tmp_path / "out"
+        out.mkdir()
+        for stem in ("exp1", "exp1-realistic-thesis", "exp1-ideal-ours"):
+            write_bag(out / f"{stem}.bag", synthetic_run()[0])
+        (out / "provenance.json").write_text('{"commit": "aaa1111", "runs": 3}\n')
+        r = run("--experiments", one_experiment(tmp_path), "--out", out, "--merge", "--method", "thesis",
+                "--launch", FIXTURE, timeout=180)
+        assert r.returncode == 1, r.stdout + r.stderr
+        with open(out / "metrics.csv", newline="") as f:
+            rows = list(csv.DictReader(f))
+        assert [(x["name"], x["profile"], x["method"], x["success"]) for x in rows] == [
+            ("exp1", "realistic", "ours", "true"), ("exp1", "realistic", "thesis", "false"),
+            ("exp1", "ideal", "ours", "true")]
+        prov = json.loads((out / "provenance.json").read_text())
+        assert prov["commit"] == "aaa1111" and prov["runs"] == 3
+        assert len(prov["reruns"]) == 1 and prov["reruns"][0].startswith("1 runs (realistic / thesis: exp1) at ")
+
+
+def one_experiment(tmp_path: Path) -> Path:
+    path = tmp_path / "one.yaml"
+    path.write_text(yaml.safe_dump({"experiments": yaml.safe_load(EXPERIMENTS.read_text())["experiments"][:1]}))
+    return path
 
 
 @needs_ros

@@ -61,6 +61,7 @@ def describe(path: Path, command: str) -> str:
         d = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return f"From the last `{command}` (its provenance not recorded)."
-    extra = "".join(f", {k} {v}" for k, v in d.items() if k not in ("commit", "machine", "load_average", "date"))
+    extra = "".join(f", {k} {'; '.join(map(str, v)) if isinstance(v, list) else v}" for k, v in d.items()
+                    if k not in ("commit", "machine", "load_average", "date"))
     return (f"From `{command}` at commit {d.get('commit', '?')} on {d.get('date', '?')}: {d.get('machine', '?')}, "
             f"load average {d.get('load_average', '?')} at the start{extra}.")
