@@ -49,7 +49,7 @@ test: setup
 	$(MAKE) --no-print-directory rostest
 
 unit:
-	$(WITH_ENV) python -m pytest test/unit
+	$(WITH_ENV) python -m pytest test/unit --durations=20
 
 rostest:
 	$(WITH_ENV) tools/run_rostests.sh

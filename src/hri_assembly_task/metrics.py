@@ -14,7 +14,14 @@ exactly so and add what the thesis could not measure on hardware (ground truth o
   scripted operator uses too), the alignment error of the robot-held profile relative to the
   person's against the assembled relative pose (hri_assembly_task.alignment.alignment_error), the
   largest contact force between the profiles and on the arm, and the count of joint position /
-  velocity / torque limit violations against Table 4.1 (:func:`limit_violations`).
+  velocity / commanded-torque limit violations against Table 4.1 (:func:`limit_violations`; the
+  measured tau_J beyond the torque limits, which a contact impulse gives without any command, is
+  counted apart, ``tau_j_over_limit``).
+
+A successful run whose joints are still moving when the window ends (the operator said "done"
+while the arm, compliant in contact with a trembling person, still moved at >= 0.005 rad/s) has
+no settling time; its duration is then taken to the window's end, and ``duration_settled`` says
+which of the two a row's duration is.
 
 The evaluated window (:func:`compute_metrics`) runs from the first logged sample to the moment the
 run first enters one of ``window_end_states`` (RELEASE, RETREAT, DONE: the operator has said the
@@ -261,14 +268,20 @@ class LimitViolations:
     episodes: dict[str, int]
     samples: dict[str, int]
 
+    #: the kinds the ``limit_violations`` column counts: what the robot does and is commanded
+    #: (Table 4.1). ``tau_measured`` is a sensor reading that a contact impulse drives beyond the
+    #: limits without any command (franka answers external torque with its collision reflexes,
+    #: which franka_sim emulates); it is reported apart (``tau_j_over_limit``).
+    COMMANDED: tuple[str, ...] = ("q", "dq", "tau_cmd")
+
     @property
     def total_episodes(self) -> int:
-        """The ``limit_violations`` column: episodes summed over kinds and joints."""
-        return int(sum(self.episodes.values()))
+        """The ``limit_violations`` column: episodes of :attr:`COMMANDED` kinds, summed over the joints."""
+        return int(sum(self.episodes.get(k, 0) for k in self.COMMANDED))
 
     @property
     def total_samples(self) -> int:
-        return int(sum(self.samples.values()))
+        return int(sum(self.samples.get(k, 0) for k in self.COMMANDED))
 
 
 def limit_violations(
@@ -427,7 +440,9 @@ class ExperimentMetrics:
     CSV columns: name, success, final_state, duration_s [s], ee_rmse_m [m], joint_rmse_rad [rad],
     tau_rms_nm [Nm] (commanded torque), align_err_mm [mm], align_err_deg [deg],
     max_contact_force_n [N] (the larger of the profile-profile and the arm contact maxima),
-    limit_violations (episodes, :class:`LimitViolations`). NaN where a signal was missing;
+    limit_violations (episodes of the commanded kinds, :class:`LimitViolations`); ``extra`` starts with
+    duration_settled (the duration ends at rest, else at the window's end) and tau_j_over_limit
+    (episodes of the measured tau_J beyond the torque limits). NaN where a signal was missing;
     ``notes`` says why. ``extra`` holds further columns (e.g. the safety issue's fault_reaction,
     fault_recovered) that :func:`hri_assembly_task.evaluation.report.write_metrics_csv` appends.
     """
@@ -463,7 +478,8 @@ class ExperimentMetrics:
     def not_evaluated(cls, name: str, reason: str, final_state: str = "NO_DATA") -> "ExperimentMetrics":
         """A run that produced nothing to evaluate: failed, NaN metrics, the reason in notes."""
         nan = float("nan")
-        return cls(name, False, final_state, nan, nan, nan, nan, nan, nan, nan, None, notes=[reason])
+        return cls(name, False, final_state, nan, nan, nan, nan, nan, nan, nan, None, notes=[reason],
+                   extra={"duration_settled": None, "tau_j_over_limit": None})
 
 
 def _window_end(sig: RunSignals, transitions: list[tuple[float, str]], params: MetricParams) -> tuple[float, int, bool]:
@@ -546,11 +562,15 @@ def compute_metrics(
     max_arm = _nanmax(sig.gt_arm_force_max)
     lv = limit_violations(sig.q, sig.dq, sig.tau_cmd, sig.tau_measured, limits)
     fext_f = sig.fext[:, :3] if len(sig.fext) else sig.wrench[:, :3]
+    duration = mw.duration
+    if outcome.success and mw.moved and not mw.settled:
+        duration = t_end - mw.t_start
+        notes.append(f"duration taken to the window's end ({duration:.3f} s): the joints never came to rest before it")
     return ExperimentMetrics(
         name=name,
         success=outcome.success,
         final_state=outcome.final_state,
-        duration_s=mw.duration,
+        duration_s=duration,
         ee_rmse_m=ee_rmse(sig.ee_p_d[w], sig.ee_p[w]),
         joint_rmse_rad=joint_rmse(sig.q_d[w], sig.q[w]),
         tau_rms_nm=tau_rms_mean(sig.tau_cmd[w]),
@@ -572,4 +592,5 @@ def compute_metrics(
         t_window_end=t_end,
         phases=trans,
         notes=notes,
+        extra={"duration_settled": mw.settled, "tau_j_over_limit": lv.episodes["tau_measured"]},
     )

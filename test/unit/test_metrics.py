@@ -137,6 +137,9 @@ class TestLimits:
         assert lv.episodes == {"q": 2, "dq": 1, "tau_cmd": 1, "tau_measured": 0}
         assert lv.samples == {"q": 15, "dq": 1, "tau_cmd": 3, "tau_measured": 0}
         assert lv.total_episodes == 4
+        tau_meas[70, 1] = 90.0
+        lv = limit_violations(q, dq, tau_cmd, tau_meas, lim)
+        assert lv.episodes["tau_measured"] == 1 and lv.total_episodes == 4 and lv.total_samples == 19
 
     def test_count_episodes(self):
         """Runs of True per column, a run at the first sample included."""
@@ -200,7 +203,35 @@ class TestComputeMetrics:
         assert m.max_profile_contact_force_n == pytest.approx(12.0)
         assert m.max_ext_force_n == pytest.approx(5.0)
         assert m.limit_violations == 0
+        assert m.extra == {"duration_settled": True, "tau_j_over_limit": 0}
         assert [s for _, s in m.phases] == ["IDLE", "APPROACH", "ASSEMBLY", "RELEASE", "RETREAT", "DONE"]
+
+    def test_unsettled_success_lasts_to_the_window_end(self):
+        """A successful run whose joints still move (here J1 at 0.01 rad/s from 1.2 s: an arm in compliant contact
+        with a trembling hand) when RELEASE is entered at 1.5 s: its duration runs from the onset (0.2 s) to 1.5 s,
+        flagged duration_settled false, with a note; a failed run that never settles keeps NaN."""
+        sig, T_asm, _ = synthetic_run()
+        sig.dq[1200:1500, 0] = 0.01
+        m = compute_metrics("tremor", sig, T_asm, JointLimits.from_config())
+        assert m.success and m.duration_s == pytest.approx(1.3, abs=1e-9)
+        assert m.extra["duration_settled"] is False
+        assert any("window's end" in n for n in m.notes)
+        sig.state = [("ERROR" if s in ("RELEASE", "RETREAT", "DONE") else s) for s in sig.state]
+        sig.status_t, sig.status_state = np.zeros(0), []
+        sig.dq[1200:, 0] = 0.01
+        failed = compute_metrics("failed", sig, T_asm, JointLimits.from_config())
+        assert not failed.success and np.isnan(failed.duration_s)
+
+    def test_measured_torque_impulse_counted_apart(self):
+        """A 1 ms contact impulse drives the measured tau_J of J5 to 16 Nm (limit 12 Nm) with nothing commanded
+        beyond a limit: no limit violation, one tau_j_over_limit episode."""
+        sig, T_asm, _ = synthetic_run()
+        sig.tau_measured[1200, 4] = 16.0
+        m = compute_metrics("impulse", sig, T_asm, JointLimits.from_config())
+        assert m.limit_violations == 0 and m.extra["tau_j_over_limit"] == 1
+        assert m.limit_violations_by_kind["tau_measured"] == 1
+        sig.tau_cmd[1200:1203, 4] = 12.5
+        assert compute_metrics("commanded", sig, T_asm, JointLimits.from_config()).limit_violations == 1
 
     def test_without_status_or_ground_truth(self):
         """Without TaskInfo the phases come from Data's state; without ground truth the alignment error is NaN, with a note."""

@@ -231,7 +231,8 @@ class TestReport:
         """Success rate, causes counted, violations, the largest force, p50 / p90 / max of the successes."""
         rows = [{"name": f"r{i}", "success": "true", "final_state": "DONE", "duration_s": str(10.0 + i),
                  "ee_rmse_m": str(0.001 * (i + 1)), "max_contact_force_n": str(5.0 + i), "limit_violations": "0",
-                 "final_alert": ""} for i in range(10)]
+                 "final_alert": "", "tau_j_over_limit": str(i % 2), "duration_settled": "true" if i else "false"}
+                for i in range(10)]
         rows += [{"name": "f1", "success": "false", "final_state": "SAFE_HOLD", "duration_s": "nan", "ee_rmse_m": "nan",
                   "max_contact_force_n": "150.5", "limit_violations": "2", "final_alert": "warning: hand"},
                  {"name": "f2", "success": "false", "final_state": "SAFE_HOLD", "duration_s": "40", "ee_rmse_m": "0.1",
@@ -243,6 +244,7 @@ class TestReport:
         assert s.causes == [("SAFE_HOLD — warning: hand", ["f1", "f2"]), ("ERROR — no alert", ["f3"])]
         assert (s.limit_violations, s.violating_runs) == (3, 2)
         assert s.max_contact_n == 150.5
+        assert (s.tau_j_over_limit, s.unsettled) == (5, 1)
         assert s.duration_s == pytest.approx((14.5, 18.1, 19.0))
         assert s.ee_rmse_mm == pytest.approx((5.5, 9.1, 10.0))
 

@@ -35,13 +35,15 @@ TABLE = """# Experiment metrics
 
 def write_results(d: Path) -> Path:
     (d / "experiments").mkdir(parents=True)
-    rows = [  # name, success, final, duration, ee_rmse, joint, tau, mm, deg, force, violations; fault_expected
-        ("exp1", "true", "DONE", 10.0, 0.001, 0, 0, 0, 0, 12.5, 0, "nan"),   # metrics.csv's missing value
-        ("exp2", "true", "DONE", 12.0, 0.003, 0, 0, 0, 0, 8.0, 0, ""),
-        ("fault_x", "false", "ERROR", 3.0, 0.002, 0, 0, 0, 0, 250.0, 0, "true"),
-        ("rob_a", "false", "SAFE_HOLD", "nan", "nan", 0, 0, 0, 0, "nan", 2, ""),
+    rows = [  # name, success, final, duration, ee_rmse, joint, tau, mm, deg, force, violations; fault_expected,
+        # tau_j_over_limit, duration_settled
+        ("exp1", "true", "DONE", 10.0, 0.001, 0, 0, 0, 0, 12.5, 0, "nan", 1, "true"),   # metrics.csv's missing value
+        ("exp2", "true", "DONE", 12.0, 0.003, 0, 0, 0, 0, 8.0, 0, "", 2, "false"),
+        ("fault_x", "false", "ERROR", 3.0, 0.002, 0, 0, 0, 0, 250.0, 0, "true", 0, "true"),
+        ("rob_a", "false", "SAFE_HOLD", "nan", "nan", 0, 0, 0, 0, "nan", 2, "", "nan", "nan"),
     ]
-    lines = [",".join(CSV_COLUMNS + ("fault_expected",))] + [",".join(map(str, r)) for r in rows]
+    lines = [",".join(CSV_COLUMNS + ("fault_expected", "tau_j_over_limit", "duration_settled"))] + [
+        ",".join(map(str, r)) for r in rows]
     (d / "experiments" / "metrics.csv").write_text("\n".join(lines) + "\n")
     (d / "experiments" / "table.md").write_text(TABLE)
     provenance.write(d / "experiments" / "provenance.json", {"planning time": "measured"})
@@ -61,9 +63,10 @@ def test_sections_from_results(tmp_path):
     out = render(README, d, d / "experiments.yaml")
     assert "old" not in out and "stale" not in out and "text\n" in out
     assert "| exp1 | 10.000 |" in out                                   # table.md's Table 5.1
-    assert "| table_5_1 | 2 | 2 | 11.0 ± 1.4 | 2.0 ± 1.4 | 12.5 | 0 | – |" in out
+    assert "| table_5_1 | 2 | 2 | 11.0 ± 1.4 | 2.0 ± 1.4 | 12.5 | 0 | 3 | – |" in out
     assert "| faults | 1 | 1 |" in out                                   # reacted as expected, though ERROR
-    assert "| robustness | 1 | 0 | – | – | nan | 2 | rob_a (SAFE_HOLD) |" in out
+    assert "| robustness | 1 | 0 | – | – | nan | 2 | – | rob_a (SAFE_HOLD) |" in out
+    assert "end at RELEASE because the joints never came to rest (the arm compliant against a trembling hand): exp2." in out
     assert "at commit " in out and "planning time measured" in out
     assert "| IK p95 (`ik_p95_ms`) | 1.25 |" in out and "(`zz_other`) | 7 |" in out
     assert out.index("ik_p95_ms") < out.index("zz_other") and "load average 1.5" in out

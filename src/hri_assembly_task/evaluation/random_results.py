@@ -92,6 +92,8 @@ class Summary:
     limit_violations: int
     violating_runs: int
     max_contact_n: float
+    tau_j_over_limit: int                  # episodes of the measured tau_J beyond the limits (contact impulses)
+    unsettled: int                         # successful runs whose duration ends at RELEASE, not at rest
     duration_s: tuple[float, float, float] # p50, p90, max over the successful runs (NaN without one)
     ee_rmse_mm: tuple[float, float, float]
 
@@ -123,6 +125,8 @@ def summarize(rows: Sequence[Mapping[str, str]], planned: int) -> Summary:
         causes=sorted(causes.items(), key=lambda kv: (-len(kv[1]), kv[0])),
         limit_violations=int(sum(v for v in lv if math.isfinite(v))),
         violating_runs=sum(1 for v in lv if math.isfinite(v) and v > 0),
+        tau_j_over_limit=int(sum(v for v in (_number(r, "tau_j_over_limit") for r in rows) if math.isfinite(v))),
+        unsettled=sum(1 for r in ok if r.get("duration_settled") == "false"),
         max_contact_n=max((x for x in (_number(r, "max_contact_force_n") for r in rows) if math.isfinite(x)), default=math.nan),
         duration_s=_distribution([_number(r, "duration_s") for r in ok]),
         ee_rmse_mm=_distribution([1000.0 * _number(r, "ee_rmse_m") for r in ok]),
@@ -151,8 +155,10 @@ def section(out_dir: Path) -> str:
                if len(commits) > 1 or "not recorded" not in commits else []),
              f"| succeeded | {s.succeeded} of {s.run} ({rate}) |",
              f"| limit violations (episodes; runs with one) | {s.limit_violations}; {s.violating_runs} |",
+             f"| measured tau_J beyond the torque limits (episodes; contact impulses, nothing commanded) | {s.tau_j_over_limit} |",
              f"| largest contact force [N] | {'–' if not math.isfinite(s.max_contact_n) else f'{s.max_contact_n:.1f}'} |",
              f"| duration p50 / p90 / max [s] (succeeded) | {_fmt(s.duration_s, 1)} |",
+             f"| durations ending at RELEASE, the joints never at rest (succeeded) | {s.unsettled} |",
              f"| end-effector RMSE p50 / p90 / max [mm] (succeeded) | {_fmt(s.ee_rmse_mm, 2)} |", ""]
     if s.causes:
         lines += ["| failures: final state — the controller's last alert | runs | scenes |", "|---|---|---|"]

@@ -32,7 +32,7 @@ import re
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Iterable, Mapping, Sequence
 
 import yaml
 
@@ -78,13 +78,16 @@ class Row:
     limit_violations: float
     fault_expected: str
     run: str = ""          # "profile / method" (metrics.csv's columns; "" in results older than them)
+    tau_j_over_limit: float = math.nan   # NaN in results older than the column
+    duration_settled: str = ""           # "true" / "false"; "" in results older than the column
 
     @classmethod
     def from_csv(cls, d: Mapping[str, str]) -> "Row":
         try:
             return cls(d["name"], d["success"] == "true", d["final_state"], float(d["duration_s"]),
                        float(d["ee_rmse_m"]), float(d["max_contact_force_n"]), float(d["limit_violations"]),
-                       d.get("fault_expected", ""), " / ".join(d[k] for k in ("profile", "method") if d.get(k)))
+                       d.get("fault_expected", ""), " / ".join(d[k] for k in ("profile", "method") if d.get(k)),
+                       float(d.get("tau_j_over_limit") or "nan"), d.get("duration_settled", ""))
         except (KeyError, ValueError) as e:
             raise ReportError(f"metrics.csv: row {d.get('name', '?')}: {e!r}") from e
 
@@ -93,6 +96,12 @@ def _mean_sd(xs: Sequence[float]) -> str:
     """report.mean_sd as "m ± sd" to 0.1 (a single value: ± 0.0); "–" without a finite value."""
     m, sd, n = mean_sd(xs)
     return "–" if n == 0 else f"{m:.1f} ± {(sd if n > 1 else 0.0):.1f}"
+
+
+def _count(xs: Iterable[float]) -> str:
+    """The sum of the finite values of ``xs``; "–" when none is (results older than the column)."""
+    v = [x for x in xs if math.isfinite(x)]
+    return str(int(sum(v))) if v else "–"
 
 
 def read_rows(path: Path) -> list[Row]:
@@ -137,8 +146,9 @@ def experiments_section(results: Path, experiments: Path, subdir: str = "experim
     for t in (_table_61(table), side):
         if t:
             lines += [t, ""]
-    lines += ["| group | runs | succeeded | duration [s] | ee RMSE [mm] | max contact [N] | limit violations | not succeeded |",
-              "|---|---|---|---|---|---|---|---|"]
+    lines += ["| group | runs | succeeded | duration [s] | ee RMSE [mm] | max contact [N] | limit violations "
+              "| τ_J beyond limit | not succeeded |",
+              "|---|---|---|---|---|---|---|---|---|"]
     by_group: dict[str, list[Row]] = {}
     for r in rows:   # a group per profile / method when there are several
         g = groups.get(r.name, "other")
@@ -151,10 +161,18 @@ def experiments_section(results: Path, experiments: Path, subdir: str = "experim
                      f"| {_mean_sd([1000 * r.ee_rmse_m for r in ok])} "
                      f"| {max((r.max_contact_force_n for r in rs if math.isfinite(r.max_contact_force_n)), default=math.nan):.1f} "
                      f"| {int(sum(r.limit_violations for r in rs if math.isfinite(r.limit_violations)))} "
+                     f"| {_count(r.tau_j_over_limit for r in rs)} "
                      f"| {', '.join(bad) or '–'} |")
+    unsettled = [r.name + (f" ({r.run})" if r.run else "") for r in rows if r.success and r.duration_settled == "false"]
     lines.append("")
     lines.append("Means ± SD over the runs that succeeded (for `faults`: reacted as their entry expects); "
-                 "durations include the planning time the run paid (the controller's `planning_time` mode).")
+                 "durations include the planning time the run paid (the controller's `planning_time` mode). "
+                 "Limit violations: episodes of a joint beyond Table 4.1's position, velocity or commanded-torque "
+                 "limits; τ_J beyond limit: episodes of the measured joint torque beyond the torque limits, which "
+                 "a contact impulse gives with nothing commanded (hri_assembly_task.metrics). "
+                 + (f"Durations of successful runs that end at RELEASE because the joints never came to rest "
+                    f"(the arm compliant against a trembling hand): {', '.join(unsettled)}." if unsettled else
+                    "Every successful run's duration ends with the joints at rest."))
     return "\n".join(lines) + "\n"
 
 
