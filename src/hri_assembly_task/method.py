@@ -20,7 +20,8 @@ the same simulator and under the same safety layer:
 - no speed and separation monitoring (the thesis had none).
 
 What stays: Table 4.1's limits (the trajectory's and the feasibility check's joint margin), the
-torque limits and the robot's reflexes (robot side), the feasibility check of every goal and path,
+torque limits and the robot's reflexes (robot side), the feasibility check of every goal and path
+(in ALIGNMENT and ASSEMBLY without the held profile against the person's, the contact it aims at),
 power and force limiting, motion-capture supervision, the tool speed cap near the person.
 """
 

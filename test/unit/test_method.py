@@ -23,6 +23,7 @@ from hri_assembly_task.fsm import State
 from hri_assembly_task.kinematics import KinematicsSolver
 from hri_assembly_task.method import THESIS_IK, Method, configured
 from hri_assembly_task.task import load_scenarios
+from hri_assembly_task.safety.collision_scene import HELD_HUMAN
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -148,13 +149,14 @@ def test_thesis_segments_vertical_reorientation(thesis_config):
 def test_thesis_alignment_retargets_at_1_hz(thesis_config):
     """exp1 with the thesis method: the alignment segment is planned once and retargeted every second (a new
     6 s segment from the desired state each time, whether the profile moved or not). The thesis' joint-space
-    way to Eq. 5.3's pose sweeps the held profile 4-7 mm into the person's near its end, which the feasibility
-    check refuses with its 4 mm tolerance (the baseline's result in make experiments); to test the retargets,
-    the check tolerates 20 mm here."""
-    cfg = thesis_config.updated({"safety.scene.clearance.held_profile_human_profile": -0.02})
-    loop, _, _ = _thesis_loop(cfg, "exp1", "ALIGNMENT")
+    way to Eq. 5.3's pose sweeps the held profile 4-7 mm into the person's near its end: its checks leave that
+    pair out (the thesis checks no profile against profile; contact is its goal), every other pair stays."""
+    loop, _, _ = _thesis_loop(thesis_config, "exp1", "ALIGNMENT")
     c = loop.controller
     assert c.state is State.ALIGNMENT, (loop.states, c.alert)
+    human = c.fresh_pose("human_profile")
+    assert human is not None
+    assert HELD_HUMAN in c.alignment.scene(human).allow and HELD_HUMAN not in c.scene(State.ALIGNMENT, human).allow
     start, events, seen = loop.t, c.segment_events, []
     while loop.t < start + 3.5 and c.state is State.ALIGNMENT:
         loop.step()

@@ -16,14 +16,19 @@ Listing A.6), for the thesis method (hri_assembly_task.method); AlignmentPhase i
   ASSEMBLY: the thesis' robot stays in its alignment state, closing what is left of the gap ever
   more slowly, while the operator screws, until the operator's Assembly done.
 
-Each target is still checked by the feasibility check (the safety layer stays on), and a contact
-over PFL's threshold still holds and backs off. A target or a way to it that the check refuses is
+Each target is still checked by the feasibility check (the safety layer stays on) except for the
+held profile against the person's (collision_scene.HELD_HUMAN): that contact is the thesis'
+target, and its joint-space way to it sweeps the held profile a few mm into the person's near the
+end (exp1-exp7), which its robot met with compliance (6.3: F_x up to 15 N in ALIGNMENT), not with a
+check; the thesis checks no profile against profile. A contact over PFL's threshold still holds and
+backs off. A target or a way to it that the check refuses is
 ERROR, as Listing A.6 has it for a target it cannot plan: the thesis has no other way to look for,
 and nothing to wait for (ours holds and checks again as the person moves).
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
@@ -31,11 +36,12 @@ import pinocchio as pin
 
 from ..adjust import AdjustRefused, AdjustResult
 from ..fsm import State
+from ..safety.collision_scene import HELD_HUMAN
 from ..safety.feasibility import FeasibilityResult
 from ..trajectory import TrajectoryError
 from .alerts import HOLD_FEASIBILITY
 from .alignment_phase import AlignmentPhase, Insertion
-from .motion import AlignmentPlan, AlignmentRequest, RetargetPlan, RetargetRequest
+from .motion import AlignmentPlan, AlignmentRequest, CheckScene, RetargetPlan, RetargetRequest
 from .signals import ALERT_WARN
 
 if TYPE_CHECKING:
@@ -52,6 +58,11 @@ class ThesisAlignment(AlignmentPhase):
         self.settled_velocity = float(method.settled_velocity)
         self._started: float | None = None        # [s] when the first segment started
         self._last_retarget = 0.0                 # [s] when the last retarget was asked for
+
+    def scene(self, human: pin.SE3) -> CheckScene:
+        """The Controller's ALIGNMENT scene with the held profile free to touch the person's (module docstring)."""
+        sc = self.c.scene(State.ALIGNMENT, human)
+        return replace(sc, allow=(*sc.allow, HELD_HUMAN))
 
     def ready_to_plan(self) -> bool:
         """The thesis plans at once, whether the person holds the profile still or not."""
@@ -95,8 +106,7 @@ class ThesisAlignment(AlignmentPhase):
         if human is None:
             return
         self.depth, self.insertion, self._started = 0.0, Insertion.PLANNING, None
-        req = AlignmentRequest(human, c.traj.q_d.copy(), c.spec, c.grasp, None, 0.0,
-                               c.scene(State.ALIGNMENT, human), np.zeros(3))
+        req = AlignmentRequest(human, c.traj.q_d.copy(), c.spec, c.grasp, None, 0.0, self.scene(human), np.zeros(3))
 
         def done(p: AlignmentPlan) -> None:
             if not self._planned(p.check, "alignment motion"):
@@ -126,7 +136,7 @@ class ThesisAlignment(AlignmentPhase):
         self._last_retarget = c.now
         version = c.mocap.human_version
         req = RetargetRequest(human, c.sample.q.copy(), c.traj.q_d.copy(), c.spec, c.grasp, c.approach, None, 0.0,
-                              c.scene(State.ALIGNMENT, human), np.zeros(3))
+                              self.scene(human), np.zeros(3))
 
         def done(p: RetargetPlan) -> None:
             if not self._planned(p.check, "retarget to the person's profile"):
