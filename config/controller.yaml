@@ -288,6 +288,8 @@ safety:
     recheck_angle_deg: 1.0        # [deg] (ours)
     path_samples: 40              # [-] points of a joint segment's path handed to the check (resampled there at feasibility.resolution)
     ssm_period: 0.004             # [s] SSM runs at the motion-capture rate, 250 Hz (its reaction_time counts a 4 ms frame)
+    ssm_replan_after: 2.0         # [s] a solo motion SSM has stopped, or slowed to ssm_crawl_scale or less, this long (a hand that stays on its way) holds and plans a way around the hand from where it stopped (ours; rnd_s1_011 of make experiments SET=random waited for ever)
+    ssm_crawl_scale: 0.05         # [-] a speed scale this low is no progress: SSM's scale falls with the room left, so a still hand is neared ever more slowly, never reached (ours)
     contact_force_max_age: 0.02   # [s] franka_sim's profile contact force (simulation only) is used while this fresh
     held_profile_debounce_frames: 3  # [-] frames of the held profile off the grasp (controller.grasp_check) in a row before it counts as moved
     pull_force: 20.0              # [N] a force this large on the robot within pull_window makes those frames a pull-out, even when motion capture rejects them as jumps (ours)

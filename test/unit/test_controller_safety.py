@@ -232,6 +232,33 @@ class TestSpeedAndSeparation:
         check_limits(loop, limits)
         assert continuous(loop, limits)
 
+    def test_hand_that_stays_on_the_way_is_planned_around(self, config, limits):
+        """The hand put on the way of APPROACH and left there: SSM slows the robot ever more (its scale falls with
+        the room left: it would crawl toward the hand for ever); once the scale has been at most
+        safety.supervision.ssm_crawl_scale for ssm_replan_after it holds, plans a way around the hand from where it
+        stopped and goes on to PRE_GRASP with the hand still there."""
+        on_path = np.array([0.479, -0.031, 0.267])   # 38 mm from the straight way, 123 mm from its ends
+        loop = make_loop(config, TaskSpec())
+        c = loop.controller
+        t0 = loop.t
+        home = (loop.human_profile * loop.grip).translation
+        d = float(np.linalg.norm(home - on_path))
+        loop.hand = lambda t: home + (on_path - home) * (min(max(t - t0, 0.0), d) / d)   # 1 m/s, then it stays
+        stopped_at = None
+        while loop.t < t0 + 8.0 and stopped_at is None:
+            loop.step()
+            if c.separation.regime != "clear" and c.traj.speed_scale <= config.safety.supervision.ssm_crawl_scale:
+                stopped_at = loop.t
+        assert stopped_at is not None and c.state.value == "APPROACH", (loop.states, c.alert)
+        held = run_until_state(loop, "SAFE_HOLD", 3.0)
+        assert held is not None and held - stopped_at >= config.safety.supervision.ssm_replan_after - 0.01
+        assert "planning a way around the hand" in c.alert
+        assert loop.run_until("PRE_GRASP", 15.0), (loop.states, c.alert)   # on main before this: APPROACH after 25 s
+        assert any("moving away from the person's hand" in e for _, e in c.events)
+        assert np.allclose(loop.hand(loop.t), on_path)
+        check_limits(loop, limits)
+        assert continuous(loop, limits)
+
     def test_no_hand_tracked_stops(self, config):
         """No hand seen at all (safety.ssm.stop_when_hand_unknown): the robot does not start its APPROACH."""
         sc = find_scenario("config/scenarios.yaml", "default")

@@ -362,6 +362,8 @@ class SupervisionConfig(StrictModel):
     recheck_angle_deg: Positive            # [deg]
     path_samples: Annotated[int, Field(ge=2)]
     ssm_period: Positive                   # [s]
+    ssm_replan_after: Positive             # [s]
+    ssm_crawl_scale: Annotated[float, Field(ge=0.0, lt=1.0)]   # [-]
     contact_force_max_age: Positive        # [s]
     held_profile_debounce_frames: PositiveCount
     pull_force: Positive                   # [N]

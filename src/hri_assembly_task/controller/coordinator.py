@@ -385,11 +385,14 @@ class Controller:
         # A later check is due when what this one saw has moved: the person's profile, and the
         # robot's while it lies free (held, it moves with the gripper and is part of the robot).
         watched = ("human_profile",) if held is not None else ("human_profile", "robot_profile")
-        self.holds.checked(self.now, {b: latest[b][1] for b in watched if b in latest})
         # The hand where SSM watches it, and in RETREAT, which backs out beside the hand holding the
         # assembly (PFL there, no SSM: the way out must still not run into it).
         hand = latest["human_hand"][1].translation.copy() \
             if self.method.ssm and state in HAND_CHECKED_STATES and self.mocap.seen("human_hand", self.now) else None
+        # In SAFE_HOLD, a way planned around the hand is planned again when the hand has moved (a failed
+        # one may pass then); a running path's recheck (solo.watch_path) is against the profiles only.
+        watched += ("human_hand",) if hand is not None and self.state is State.SAFE_HOLD else ()
+        self.holds.checked(self.now, {b: latest[b][1] for b in watched if b in latest})
         return CheckScene(held, human, robot, ALLOWED_CONTACTS.get(state, ()), hand)
 
     def start_segment(self, what: str, pose: pin.SE3, motion: np.ndarray | SampledSegment,

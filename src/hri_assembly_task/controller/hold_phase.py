@@ -90,6 +90,10 @@ class HoldPhase:
             self.release(HOLD_MOCAP)
         if HOLD_PERSON in h.causes and c.alignment.ready_to_plan():
             self.release(HOLD_PERSON)
+        if h.escape_pending:
+            if c.idle:
+                c.solo.plan_escape()
+            return
         # A failed check again once something moved; an abandoned plan again after a while anyway.
         retry = HOLD_PLANNING in h.causes and c.now - h.last_check >= c.sup.recheck_period
         if (HOLD_FEASIBILITY in h.causes or HOLD_PLANNING in h.causes) and c.idle \

@@ -35,6 +35,8 @@ class SupervisionParams:
     recheck_angle: float
     path_samples: int
     ssm_period: float
+    ssm_replan_after: float
+    ssm_crawl_scale: float
     contact_force_max_age: float
     held_profile_debounce_frames: int
     pull_force: float
@@ -65,6 +67,7 @@ class HoldSupervisor:
         self.request: PersonRequest | None = None    # what they were asked
         self.request_version = 0                     # counts changes of ``request`` (the node publishes each)
         self.resume_announced = False                # "resuming once the arm has stopped" said for this hold
+        self.escape_pending = False                  # SSM held the motion by the hand: first away from it
 
     def clear(self) -> None:
         """No hold (a new task, an ERROR, a reset)."""
@@ -73,6 +76,7 @@ class HoldSupervisor:
         self.back_off, self.backed_off = None, False
         self.asked_at = None
         self.resume_announced = False
+        self.escape_pending = False
         self.set_request(None)
 
     def begin(self, state: State) -> None:

@@ -187,6 +187,14 @@ class BackOffPlan:
 
 
 @dataclass(frozen=True)
+class EscapeRequest:
+    """Away from the person's hand from ``seed`` (SSM held the motion there; scene.hand set)."""
+
+    seed: np.ndarray
+    scene: CheckScene
+
+
+@dataclass(frozen=True)
 class PersonQuery:
     """ALIGNMENT's request that failed, and the presentation the task asks for (in words)."""
 
@@ -424,6 +432,25 @@ class MotionPlanning:
         except TrajectoryError as e:
             return BackOffPlan(None, FeasibilityResult(False, "ik", str(e)))
         return BackOffPlan(seg, self.check(seg.q[len(seg.q) // 2:], seg.q[-1], r.scene, "back-off"))
+
+    def escape(self, r: EscapeRequest) -> BackOffPlan:
+        """A way away from the hand (MotionPlanner.escape_hand) to where a way planned with SSM's full
+        clearance can start, timed and checked as a planned way, the hand's clearance relaxed to the
+        start's distance (the way never comes nearer); no segment when there is none or it fails."""
+        planner = self.ways.planner
+        scene = self.planning_scene(r.scene)
+        path = planner.escape_hand(r.seed, scene)
+        if path is None:
+            return BackOffPlan(None, FeasibilityResult(False, "collision", "no way away from the person's hand"))
+        relaxed = planner.hand_relaxed(scene, path[0], path[0])
+        check = planner.check_path(path, relaxed, nearest=False)[0]
+        if not check.ok:
+            return BackOffPlan(None, check)
+        try:
+            seg = planner.trajectory(path, relaxed, self.tool_speed)
+        except TrajectoryError as e:
+            return BackOffPlan(None, FeasibilityResult(False, "ik", f"the way away from the hand could not be timed: {e}"))
+        return BackOffPlan(seg, check)
 
     def path_check(self, r: PathCheckRequest) -> FeasibilityResult:
         return self.check(r.path, r.path[-1], r.scene, "rest of the path")

@@ -35,12 +35,17 @@ class SeparationSupervision:
         self.regime = "clear"
         self.scale = 1.0
         self.closest = ""
+        self.distance = float("inf")     # [m] the last update's separation (inf: no hand)
+        p = self.monitor.params
+        #: [m] S_p(0) + hysteresis: nearer than this the arm is where no planned way goes (motion_planning)
+        self.near_distance = p.protective_distance(0.0, 0.0) + p.hysteresis
 
     def reset(self) -> None:
         self.monitor.reset()
         self.regime = "clear"
         self.scale = 1.0
         self.closest = ""
+        self.distance = float("inf")
 
     def off(self) -> None:
         """Outside the solo states: full speed, SSM forgotten."""
@@ -53,7 +58,7 @@ class SeparationSupervision:
         """One SSM update: ``hand`` the tracked hand's position (None: not seen), q the measured
         joints, dq_nominal the segment's velocity at its planned speed; sets :attr:`scale`."""
         st = self.monitor.update(hand, q, dq_nominal, now, held)
-        self.scale = st.scale
+        self.scale, self.distance = st.scale, st.distance
         regime = "stopped" if st.stopped or st.scale <= 0.0 else ("slowed" if st.scale < 1.0 else "clear")
         # A stop is announced again when what it is for changes (the hand seen at last, another
         # part nearest), so the alert never keeps an old reason.

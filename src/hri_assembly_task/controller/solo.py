@@ -17,7 +17,7 @@ import pinocchio as pin
 from ..fsm import State, next_state
 from ..safety.feasibility import FeasibilityResult
 from .alerts import HOLD_FEASIBILITY
-from .motion import (ApproachPlan, ApproachRequest, BackOffPlan, BackOffRequest, PathCheckRequest, SegmentPlan,
+from .motion import (ApproachPlan, ApproachRequest, BackOffPlan, BackOffRequest, EscapeRequest, PathCheckRequest, SegmentPlan,
                      SegmentRequest)
 from .payload import NO_LOAD
 from .signals import ALERT_INFO
@@ -226,6 +226,25 @@ class SoloMotions:
                                              f"check: {check.reason}")
 
         c.submit("checking the rest of the path", "path_check", "path_check", PathCheckRequest(path, scene), done)
+
+    def plan_escape(self) -> None:
+        """SSM held the motion by the person's hand (watchers): a way away from it (motion.escape),
+        then the held state's motion planned again from there (the hold's recheck)."""
+        c = self.c
+        c.holds.escape_pending = False
+        held = c.holds.held_from
+        assert held is not None
+        req = EscapeRequest(c.traj.q_d.copy(), c.scene(held))
+
+        def done(plan: BackOffPlan) -> None:
+            c.holds.force_recheck = True
+            if plan.segment is None or c.state is not State.SAFE_HOLD:
+                c.events.append((c.now, f"no way away from the hand: {plan.check.reason}"))
+                return
+            c.start_segment("way away from the hand", c.kin.forward_kinematics(plan.segment.q[-1]), plan.segment, None)
+            c.events.append((c.now, "moving away from the person's hand"))
+
+        c.submit("moving away from the person's hand", "back_off", "escape", req, done)
 
     def plan_back_off(self, held: State) -> None:
         """Once stopped after a contact: a straight segment back_off_distance away from it

@@ -19,7 +19,8 @@ import numpy as np
 
 from ..fsm import ACTIVE_STATES, SSM_STATES, State
 from ..setpoint import StreamState
-from .alerts import HOLD_CONTACT, HOLD_MOCAP, HOLD_STREAM, state_alert
+from .alerts import HOLD_CONTACT, HOLD_FEASIBILITY, HOLD_MOCAP, HOLD_STREAM, state_alert
+from .motion import PLANNED_STATES
 from .mocap_input import HeldProfileCheck
 from .signals import ALERT_INFO, ALERT_WARN, ROBOT_MODE_REFLEX, ROBOT_STOPPED, RobotSample
 
@@ -43,6 +44,7 @@ class Watchers:
         self.c = controller
         self._robot_was_stopped = False
         self._last_ssm = -np.inf
+        self._ssm_stopped_since: float | None = None   # [s] SSM has held the running motion stopped since
 
     def follow_robot_side(self, s: RobotSample) -> None:
         """Where the robot side moved on its own, the desired state starts from what it played:
@@ -123,6 +125,7 @@ class Watchers:
         if c.state not in SSM_STATES or not c.method.ssm:   # the thesis method has none
             sep.off()
             c.traj.set_speed_scale(1.0)
+            self._ssm_stopped_since = None
             return
         if c.now - self._last_ssm < c.sup.ssm_period - 1e-9:
             return
@@ -131,6 +134,7 @@ class Watchers:
         held = c.ee_T_profile if c.holding_profile else None
         change = sep.update(None if hand is None else hand[1].translation, s.q, c.traj.nominal_dq, s.stamp, held)
         c.traj.set_speed_scale(sep.scale)
+        self._replan_around_hand(None if hand is None else hand[1].translation, held)
         if change is None:
             return
         if change.regime == "stopped":
@@ -140,6 +144,41 @@ class Watchers:
             c.set_alert(f"Speed and separation monitoring: going on ({change.reason}). "
                            + state_alert(c.state, c.spec), ALERT_INFO)
         c.events.append((c.now, f"ssm {change.regime}: {change.reason}"))
+
+    def _replan_around_hand(self, hand: np.ndarray | None, held: Any) -> None:
+        """A hand that stays on the way of a solo motion would hold it stopped for ever (or crawling
+        ever slower toward it: SSM's scale falls with the room left): once SSM has stopped it, or
+        slowed it to ``ssm_crawl_scale`` or less, for ``ssm_replan_after`` (the hand seen, a motion
+        under way that plans ways), hold
+        and first move away from the hand (solo.plan_escape) to where a way planned with SSM's full
+        clearance can start, then plan the motion again from there (SAFE_HOLD's recheck: solo.replan),
+        around the hand."""
+        c = self.c
+        sep = c.separation
+        # Nearer the hand than any planned way goes (a way passing it at the planner's clearance is
+        # slow there for a while, and then gets away: not stuck).
+        stopped = (sep.regime == "stopped" or (sep.regime == "slowed" and sep.scale <= c.sup.ssm_crawl_scale)) \
+            and sep.distance < sep.near_distance and hand is not None and c.segment_planned and not c.traj.done
+        if not stopped:
+            self._ssm_stopped_since = None
+            return
+        if self._ssm_stopped_since is None:
+            self._ssm_stopped_since = c.now
+        waited = c.now - self._ssm_stopped_since
+        if waited < c.sup.ssm_replan_after or c.state not in PLANNED_STATES or not c.method.planned_ways \
+                or c.jobs.busy:
+            return
+        # A goal that is itself near the hand is reached slowly, but reached: no way around it helps.
+        assert hand is not None
+        if sep.regime != "stopped" and sep.monitor.separation(hand, c.traj.target, held) < sep.near_distance:
+            return
+        self._ssm_stopped_since = None
+        state = c.state
+        c.hold_for(HOLD_FEASIBILITY, f"speed and separation monitoring has {sep.regime} the {state.value} motion "
+                                     f"to {100 * sep.scale:.0f} % or less for {waited:.1f} s ({sep.closest or 'the arm'} "
+                                     "near the person's hand): planning a way around the hand")
+        c.holds.escape_pending = True
+        c.events.append((c.now, f"ssm: replanning {state.value} around the hand after {waited:.1f} s stopped"))
 
     def gripper_failure(self, during: str | None) -> None:
         c = self.c

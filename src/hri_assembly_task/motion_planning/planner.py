@@ -245,6 +245,41 @@ class MotionPlanner:
         ends = min(self.hand_distance(start, scene), self.hand_distance(goal, scene)) - 2e-4
         return scene if ends >= wanted else replace(scene, hand_clearance=max(ends, 0.0))
 
+    def escape_hand(self, q_start: Any, scene: PlanningScene, margin: float = 0.005, step: float = 0.02,
+                    max_steps: int = 100) -> np.ndarray | None:
+        """A joint path (k x 7 [rad]) from q_start up the gradient of the distance to the hand, to where
+        that distance is at least the scene's hand clearance plus ``margin`` [m] (from there a way
+        planned with the full clearance is one SSM never stops); None without a hand, when the
+        distance stops growing (a joint limit in the way) or after ``max_steps`` steps of ``step``
+        [rad]. Each step raises the distance; the path is not yet checked against anything else."""
+        if scene.hand_position is None:
+            return None
+        q = self._validated(q_start, "q_start").copy()
+        wanted = (self.default_hand_clearance if scene.hand_clearance is None else float(scene.hand_clearance)) + margin
+        margin_q = self.checker.params.joint_margin
+        lo, hi = self.limits.q_min + margin_q, self.limits.q_max - margin_q
+        path, d, eps = [q.copy()], self.hand_distance(q, scene), 1e-4
+        for _ in range(max_steps):
+            if d >= wanted:
+                return np.array(path)
+            g = np.array([(self.hand_distance(q + eps * e, scene) - d) / eps for e in np.eye(7)])
+            g[((q >= hi) & (g > 0.0)) | ((q <= lo) & (g < 0.0))] = 0.0
+            norm = float(np.linalg.norm(g))
+            if norm < 1e-6:
+                return None
+            h = step
+            while True:
+                q_new = np.clip(q + h * g / norm, lo, hi)
+                d_new = self.hand_distance(q_new, scene)
+                if d_new > d:
+                    break
+                h *= 0.5
+                if h < 1e-3:
+                    return None
+            q, d = q_new, d_new
+            path.append(q.copy())
+        return np.array(path) if d >= wanted else None
+
     def hand_check(self, path: np.ndarray, scene: PlanningScene, nearest: bool = True) -> tuple[FeasibilityResult, float]:
         """The hand's distance along ``path`` (k x 7 [rad], resampled at safety.feasibility.resolution):
         (a FeasibilityResult, "ok" or "collision" naming the part too near the hand, and the

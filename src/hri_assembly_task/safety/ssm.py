@@ -167,6 +167,11 @@ class SpeedSeparationMonitor:
     def stopped(self) -> bool:
         return self._stopped
 
+    def separation(self, hand_position: np.ndarray, q: np.ndarray, held_profile: pin.SE3 | None = None) -> float:
+        """The smallest separation between the robot at q [rad] and the hand sphere at hand_position [m]."""
+        self.scene.set_scene(held_profile=held_profile, hand_position=check_vector(hand_position, 3, "hand_position"))
+        return float(np.min(self.scene.signed_distances(self.kinematics.check_q(q, "q"))[0]))
+
     def braking_time(self, dq: np.ndarray) -> float:
         """t_b = max_i |dq_i| / (k ddq_max_i) [s] for joint velocities dq [rad/s]."""
         return float(np.max(np.abs(dq) / self._brake))
