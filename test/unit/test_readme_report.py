@@ -19,6 +19,7 @@ EXPERIMENTS = """experiments:
   - {name: exp2, group: table_5_1}
   - {name: fault_x, group: faults}
   - {name: rob_a, group: robustness}
+  - {name: rob_b, group: robustness}
 """
 TABLE = """# Experiment metrics
 
@@ -41,6 +42,7 @@ def write_results(d: Path) -> Path:
         ("exp2", "true", "DONE", 12.0, 0.003, 0, 0, 0, 0, 8.0, 0, "", 2, "false"),
         ("fault_x", "false", "ERROR", 3.0, 0.002, 0, 0, 0, 0, 250.0, 0, "true", 0, "true"),
         ("rob_a", "false", "SAFE_HOLD", "nan", "nan", 0, 0, 0, 0, "nan", 2, "", "nan", "nan"),
+        ("rob_b", "false", "DONE", 20.0, 0.002, 0, 0, 16.94, 2.54, 5.0, 0, "", 0, "true"),
     ]
     lines = [",".join(CSV_COLUMNS + ("fault_expected", "tau_j_over_limit", "duration_settled"))] + [
         ",".join(map(str, r)) for r in rows]
@@ -65,7 +67,7 @@ def test_sections_from_results(tmp_path):
     assert "| exp1 | 10.000 |" in out                                   # table.md's Table 5.1
     assert "| table_5_1 | 2 | 2 | 11.0 ± 1.4 | 2.0 ± 1.4 | 12.5 | 0 | 3 | – |" in out
     assert "| faults | 1 | 1 |" in out                                   # reacted as expected, though ERROR
-    assert "| robustness | 1 | 0 | – | – | nan | 2 | – | rob_a (SAFE_HOLD) |" in out
+    assert "| robustness | 2 | 0 | – | – | 5.0 | 2 | 0 | rob_a (SAFE_HOLD), rob_b (DONE, aligned 16.9 mm / 2.5°) |" in out
     assert "end at RELEASE because the joints never came to rest (the arm compliant against a trembling hand): exp2." in out
     assert "at commit " in out and "planning time measured" in out
     assert "| IK p95 (`ik_p95_ms`) | 1.25 |" in out and "(`zz_other`) | 7 |" in out

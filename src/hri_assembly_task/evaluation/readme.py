@@ -80,6 +80,15 @@ class Row:
     run: str = ""          # "profile / method" (metrics.csv's columns; "" in results older than them)
     tau_j_over_limit: float = math.nan   # NaN in results older than the column
     duration_settled: str = ""           # "true" / "false"; "" in results older than the column
+    align_err_mm: float = math.nan
+    align_err_deg: float = math.nan
+
+    def outcome(self) -> str:
+        """The final state, and for a run that got there but missed the alignment, by how much."""
+        state = self.final_state or "–"
+        if state == "DONE" and not self.success and math.isfinite(self.align_err_mm):
+            return f"{state}, aligned {self.align_err_mm:.1f} mm / {self.align_err_deg:.1f}°"
+        return state
 
     @classmethod
     def from_csv(cls, d: Mapping[str, str]) -> "Row":
@@ -87,7 +96,8 @@ class Row:
             return cls(d["name"], d["success"] == "true", d["final_state"], float(d["duration_s"]),
                        float(d["ee_rmse_m"]), float(d["max_contact_force_n"]), float(d["limit_violations"]),
                        d.get("fault_expected", ""), " / ".join(d[k] for k in ("profile", "method") if d.get(k)),
-                       float(d.get("tau_j_over_limit") or "nan"), d.get("duration_settled", ""))
+                       float(d.get("tau_j_over_limit") or "nan"), d.get("duration_settled", ""),
+                       float(d.get("align_err_mm") or "nan"), float(d.get("align_err_deg") or "nan"))
         except (KeyError, ValueError) as e:
             raise ReportError(f"metrics.csv: row {d.get('name', '?')}: {e!r}") from e
 
@@ -156,7 +166,7 @@ def experiments_section(results: Path, experiments: Path, subdir: str = "experim
     for g, rs in by_group.items():
         # a fault case succeeds when it reacted as its entry expects (it may end in ERROR)
         ok = [r for r in rs if (r.fault_expected == "true" if r.fault_expected in ("true", "false") else r.success)]
-        bad = [f"{r.name} ({r.final_state or '–'})" for r in rs if r not in ok]
+        bad = [f"{r.name} ({r.outcome()})" for r in rs if r not in ok]
         lines.append(f"| {g} | {len(rs)} | {len(ok)} | {_mean_sd([r.duration_s for r in ok])} "
                      f"| {_mean_sd([1000 * r.ee_rmse_m for r in ok])} "
                      f"| {max((r.max_contact_force_n for r in rs if math.isfinite(r.max_contact_force_n)), default=math.nan):.1f} "
