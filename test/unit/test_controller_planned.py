@@ -118,3 +118,29 @@ def test_planner_failure_is_a_named_hold_tried_again(config):
     tries = len(plans)
     loop.run_for(c.sup.recheck_period + 0.5)
     assert len(plans) > tries and c.state.value == "SAFE_HOLD"
+
+
+def test_retreat_from_a_folded_elbow_plans_a_way(config):
+    """A folded elbow (J4 -3.0 rad, 0.07 rad from its limit), free space: every straight RETREAT (back, back
+    and up, up) follows the elbow and ends with J4 beside its limit. The planned way takes an IK solution
+    with the posture terms (and a later goal where the first has none) and passes; before, the way was
+    planned to the straight line's own end, beside the limit, and the robot held in RETREAT for good (make
+    experiments SET=random SEED=1's rnd_s1_054)."""
+    import pinocchio as pin
+    from hri_assembly_task.controller.motion import SegmentRequest
+    from hri_assembly_task.fsm import State
+
+    c = Controller(config)
+    q = np.array([-0.749, -1.514, 2.689, -2.999, -0.869, 1.197, -0.218])
+    goals = tuple(c.motion.executor.retreat_poses(c.kin.forward_kinematics(q)))
+    speed = min(c.traj.cartesian.max_speed, c.motion.tool_speed)
+    req = SegmentRequest("retreat", State.RETREAT, goals, q, CheckScene(None, None, None), False, True, True, False, speed)
+    straight = c.motion._straight(req)
+    assert not straight.check.ok and straight.check.check == "joint_limits", straight.check
+    plan = c.motion.segment(req)
+    assert plan.check.ok and plan.motion is not None, plan.check.reason
+    end = plan.motion.q[-1]
+    lim = JointLimits.from_config(config)
+    assert np.all(end - lim.q_min >= 0.015) and np.all(lim.q_max - end >= 0.015)
+    assert any(np.allclose(plan.goal.homogeneous, g.homogeneous) for g in goals)
+    assert isinstance(plan.goal, pin.SE3)

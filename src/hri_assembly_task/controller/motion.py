@@ -39,7 +39,7 @@ from ..kinematics import KinematicsSolver
 from ..method import Method
 from ..motion_planning.person_request import PersonChange, PersonRequest, person_axes, search
 from ..motion_planning.planner import MotionPlanner, PlanningScene
-from ..safety.feasibility import FeasibilityChecker, FeasibilityResult
+from ..safety.feasibility import JOINT_LIMITS, FeasibilityChecker, FeasibilityResult
 from ..subtasks import AlignCandidate, GraspInfo, SubtaskExecutor
 from ..task import TaskSpec, profiles_from_config
 from ..trajectory import JointTrajectory, SampledSegment, TrajectoryError, tool_speed_scale
@@ -306,9 +306,24 @@ class MotionPlanning:
             straight = self.ways.hand_check(path, scene)
             if straight.ok:
                 return plan
-        way = self.ways.pose_way(r.what, r.seed, plan.goal, scene, straight, r.posture,
-                                 self.tool_speed if r.near_person else None, q_goal)
-        return SegmentPlan(plan.goal, way.segment, None, way.check)
+        # A straight way that ends beside a joint limit (the redundancy followed from the start: a
+        # folded elbow, make experiments SET=random SEED=1's rnd_s1_054 in RETREAT) says nothing of the
+        # pose: another IK solution, its posture toward the joints' middle, may be well inside. And
+        # where the state has goals in order of preference (RETREAT's back, back and up, up), a way to
+        # a later one will do.
+        limited = straight.check == JOINT_LIMITS
+        speed = self.tool_speed if r.near_person else None
+        way = self.ways.pose_way(r.what, r.seed, plan.goal, scene, straight, r.posture or limited, speed,
+                                 None if limited else q_goal)
+        goal = plan.goal
+        others = () if isinstance(r.goal, pin.SE3) else tuple(
+            g for g in r.goal if not np.allclose(g.homogeneous, plan.goal.homogeneous, atol=1e-9))
+        for other in others if way.segment is None else ():
+            alt = self.ways.pose_way(r.what, r.seed, other, scene, straight, True, speed)
+            if alt.segment is not None:
+                way, goal = alt, other
+                break
+        return SegmentPlan(goal, way.segment, None, way.check)
 
     def _straight(self, r: SegmentRequest) -> SegmentPlan:
         """A straight segment to the first goal that passes; else the first failure, or with
