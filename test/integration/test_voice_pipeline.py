@@ -114,6 +114,9 @@ class TestVoicePipeline(unittest.TestCase):
             time.sleep(0.05)
         self.speak("assembly done", "assembly_done")
         self.wait_for(op, lambda s: s.state == "DONE", "DONE after 'assembly done'", 300.0)
+        t0 = time.monotonic()   # the watcher polls on its own thread: let it see DONE too (CI: it had not yet)
+        while (not states or states[-1] != "DONE") and time.monotonic() - t0 < 2.0:
+            time.sleep(0.01)
         corpus.close()
         expected = ["IDLE", "APPROACH", "PRE_GRASP", "GRASP", "LIFT", "ALIGNMENT", "SAFE_HOLD", "ALIGNMENT",
                     "ASSEMBLY", "RELEASE", "RETREAT", "DONE"]
