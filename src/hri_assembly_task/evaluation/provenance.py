@@ -31,14 +31,21 @@ def machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
 
 
-def commit() -> str:
-    """``git describe --always --dirty`` of the package's checkout; "unknown" outside one."""
+def commit(root: Path = ROOT) -> str:
+    """``git describe --always`` of the checkout at ``root``, ``-dirty`` when anything but results/
+    differs from it (a run rewrites results/ as it goes: that is not a change of what ran);
+    "unknown" outside one."""
     try:
-        r = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty"], capture_output=True,
+        r = subprocess.run(["git", "-C", str(root), "describe", "--always"], capture_output=True,
                            text=True, timeout=10, check=False)
+        changed = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no", "--",
+                                  ".", ":(exclude)results"], capture_output=True, text=True, timeout=10, check=False)
     except (OSError, subprocess.TimeoutExpired):
         return "unknown"
-    return r.stdout.strip() or "unknown"
+    name = r.stdout.strip()
+    if not name:
+        return "unknown"
+    return name + ("-dirty" if changed.stdout.strip() else "")
 
 
 def provenance() -> dict[str, Any]:
